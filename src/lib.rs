@@ -9,6 +9,7 @@ pub mod app;
 pub mod atomic;
 pub mod gear;
 pub mod lumped;
+pub mod motion;
 pub mod plot;
 pub mod record;
 pub mod scene;

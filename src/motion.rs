@@ -1,0 +1,92 @@
+//! Body motion sampled over a run, for logging and rendering (`log`, `render`).
+//!
+//! Every model that runs a rig (lumped or contact) can hand back a
+//! [`MotionTrace`]: the pose of each moving body of the rig in the scene's world
+//! frame (the URDF frame of the root link), decimated to a few hundred frames
+//! per second, plus the tooth contacts of each frame where the model knows them.
+//! Loggers and renderers consume it and compute no physics.
+//!
+//! Conventions: positions in metres, rotations as unit quaternions
+//! `[x, y, z, w]` mapping the body frame (the link frame of the URDF, in which
+//! the gear meshes of `gear::mesh` are built) to the world frame.
+
+/// Pose of one body: world ← body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyPose {
+    /// Position of the body frame's origin in the world frame, m.
+    pub translation_m: [f64; 3],
+    /// Orientation as a unit quaternion `[x, y, z, w]`.
+    pub rotation_xyzw: [f64; 4],
+}
+
+impl BodyPose {
+    /// A pose at `translation_m` turned by `angle_rad` about the world axis `axis` (unit vector).
+    pub fn about_axis(translation_m: [f64; 3], axis: [f64; 3], angle_rad: f64) -> Self {
+        let (s, c) = (0.5 * angle_rad).sin_cos();
+        BodyPose {
+            translation_m,
+            rotation_xyzw: [axis[0] * s, axis[1] * s, axis[2] * s, c],
+        }
+    }
+}
+
+/// One tooth contact at one instant, in the world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSample {
+    /// Contact point (mid-point between the two flanks), m.
+    pub point_m: [f64; 3],
+    /// Force on the driven body (the gear of the pair), N.
+    pub force_n: [f64; 3],
+    /// Pinion tooth of the pair (0-based, rig A sheet numbering).
+    pub pinion_tooth: u32,
+    /// Gear tooth of the pair.
+    pub gear_tooth: u32,
+}
+
+/// The state of the rig's bodies at one instant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MotionFrame {
+    /// Simulated time, s (0 at the first recorded sample).
+    pub time_s: f64,
+    /// Poses, in the order of [`MotionTrace::bodies`].
+    pub poses: Vec<BodyPose>,
+    /// Tooth contacts of this instant (empty where the model has none to report).
+    pub contacts: Vec<ContactSample>,
+}
+
+/// Motion of a run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MotionTrace {
+    /// Names of the moving bodies: the scene's link names.
+    pub bodies: Vec<String>,
+    /// Frames in time order.
+    pub frames: Vec<MotionFrame>,
+}
+
+impl MotionTrace {
+    /// An empty trace of the named bodies.
+    pub fn new(bodies: Vec<String>) -> Self {
+        MotionTrace {
+            bodies,
+            frames: Vec::new(),
+        }
+    }
+
+    /// Index of body `name` in [`MotionTrace::bodies`].
+    pub fn body_index(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quarter_turn_about_z_is_the_unit_quaternion_of_45_degrees() {
+        // q = (0, 0, sin 45°, cos 45°) for a 90° turn about z.
+        let p = BodyPose::about_axis([0.0; 3], [0.0, 0.0, 1.0], std::f64::consts::FRAC_PI_2);
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((p.rotation_xyzw[2] - h).abs() < 1e-15 && (p.rotation_xyzw[3] - h).abs() < 1e-15);
+    }
+}
