@@ -7,6 +7,7 @@
 
 pub mod app;
 pub mod atomic;
+pub mod contact;
 pub mod gear;
 pub mod lumped;
 pub mod motion;

@@ -10,6 +10,7 @@ use std::time::Duration;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use crate::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
 use crate::lumped::{
     lumped12_from_rig, modes, simulate, Lumped18, Lumped6, Lumped8, LumpedModel, SimOptions, Simulation,
     HOUSING_CHANNELS,
@@ -37,6 +38,9 @@ pub enum ModelKind {
     /// Seed 003: 18 DOF, two bearings per shaft on housings, the mesh sliced
     /// across the face width; also records the housings' accelerations.
     Lumped18,
+    /// The contact model on rapier (issue 4): the 6-DOF model's bodies and
+    /// parameters, tooth contact found from the exact flanks.
+    Contact,
 }
 
 /// Arguments of `geartwin simulate`.
@@ -109,6 +113,7 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
             &mesh,
             args,
         ),
+        ModelKind::Contact => run_contact(&rig, &mesh, args),
         ModelKind::Lumped18 => {
             // Seed 003's slicing: 20 slices across the face unless the TVMS
             // options ask otherwise.
@@ -160,7 +165,13 @@ fn run_model<M: LumpedModel>(model: &M, rig: &Rig, mesh: &str, args: &SimulateAr
     let sim = simulate(model, &opts).with_context(|| format!("simulating mesh `{mesh}`"))?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    let rec = to_recording(&sim, rig, args)?;
+    report(&sim, rig, args, wall, &mut out)?;
+    Ok(out)
+}
+
+/// Writes the recording and plot of a finished run and appends the summary to `out`.
+fn report(sim: &Simulation, rig: &Rig, args: &SimulateArgs, wall: f64, out: &mut String) -> Result<()> {
+    let rec = to_recording(sim, rig, args)?;
     if let Some(path) = &args.out {
         crate::record::write(&rec, path).with_context(|| format!("cannot write {}", path.display()))?;
     }
@@ -193,7 +204,58 @@ fn run_model<M: LumpedModel>(model: &M, rig: &Rig, mesh: &str, args: &SimulateAr
     if let Some(path) = &args.out {
         let _ = writeln!(out, "wrote {} (+ sidecar .json)", path.display());
     }
+    Ok(())
+}
+
+/// `--model contact`: the rapier model with the exact-flank tooth contact.
+fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
+    let model = ContactModel::from_rig(rig, mesh, ContactOptions::default())
+        .with_context(|| format!("contact model of mesh `{mesh}` in {}", args.scene.display()))?;
+    let mut out = String::new();
+    if args.modes {
+        let _ = writeln!(
+            out,
+            "(--modes: the contact model shares lumped6's linearisation; see --model lumped6 --modes)"
+        );
+    }
+    let opts = ContactRunOptions {
+        settle_s: args.settle_s,
+        ..ContactRunOptions::new(args.duration_s, args.sample_rate_hz * OVERSAMPLE as f64)
+    };
+    let bar = progress_bar(&format!(
+        "contact model: {:.3} s of `{}` after {:.3} s of settling",
+        args.duration_s,
+        rig.name(),
+        args.settle_s
+    ));
+    let run = simulate_contact(&model, &opts, &mut |f| bar.set_position((f * 1000.0) as u64))
+        .with_context(|| format!("simulating mesh `{mesh}` with the contact model"))?;
+    bar.finish_and_clear();
+    let st = &run.stats;
+    report(&run.simulation, rig, args, st.wall_s, &mut out)?;
+    let _ = writeln!(
+        out,
+        "contact model: {} steps of {:.3} µs, {:.2} µs/step ({:.2} in the contact law, {:.2} in rapier); \
+         {:.2} tooth pairs tested and {:.2} loaded per step",
+        st.steps,
+        st.time_step_s * 1e6,
+        st.wall_s / st.steps.max(1) as f64 * 1e6,
+        st.forces_s / st.steps.max(1) as f64 * 1e6,
+        st.rapier_s / st.steps.max(1) as f64 * 1e6,
+        st.candidates_per_step,
+        st.contacts_per_step
+    );
     Ok(out)
+}
+
+fn progress_bar(message: &str) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::stderr());
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{elapsed}] {wide_bar} {percent}% (eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message(message.to_string());
+    bar
 }
 
 fn spinner(message: &str) -> ProgressBar {

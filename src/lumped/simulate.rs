@@ -164,15 +164,35 @@ pub fn simulate<M: LumpedModel>(model: &M, opts: &SimOptions) -> Result<Simulati
         model.extra_probes(t, state, &dy, &mut extra);
     })?;
     stats.rhs_evals += n;
-    let op = model.operating();
+    let mut recording = probe_recording(&probes, model.operating(), opts.sample_rate_hz)?;
+    let m = extra_names.len();
+    for (c, (name, quantity, unit)) in extra_names.iter().enumerate() {
+        let samples = extra.iter().skip(c).step_by(m.max(1)).copied().collect();
+        recording.push_channel(name.as_str(), meta(quantity, unit, None), samples)?;
+    }
+    Ok(Simulation {
+        recording,
+        final_state: y,
+        stats,
+    })
+}
+
+/// The standard channels of a simulated run (`acc_x`, `acc_y`, `dte`,
+/// `mesh_force`, `tacho`) from probe samples at `sample_rate_hz`; shared by
+/// every model (the contact model too), so all write the same recording.
+pub fn probe_recording(
+    probes: &[Probes],
+    op: &super::OperatingPoint,
+    sample_rate_hz: f64,
+) -> Result<Recording, LumpedError> {
     let angles: Vec<f64> = probes.iter().map(|p| p.pinion_angle_rad).collect();
-    let tacho = tacho_pulses(&angles, op.pinion_speed_rad_s / opts.sample_rate_hz);
+    let tacho = tacho_pulses(&angles, op.pinion_speed_rad_s / sample_rate_hz);
     let operating_point = RecordOperatingPoint {
         pinion_speed_rpm: Some(op.pinion_speed_rad_s * 60.0 / TAU),
         pinion_torque_nm: Some(op.pinion_torque_nm),
         ..RecordOperatingPoint::default()
     };
-    let mut recording = Recording::new(opts.sample_rate_hz, operating_point)?;
+    let mut recording = Recording::new(sample_rate_hz, operating_point)?;
     let column = |f: fn(&Probes) -> f64| probes.iter().map(f).collect::<Vec<f64>>();
     recording.push_channel(
         "acc_x",
@@ -193,16 +213,7 @@ pub fn simulate<M: LumpedModel>(model: &M, opts: &SimOptions) -> Result<Simulati
         ..ChannelMeta::default()
     };
     recording.push_channel("tacho", tacho_meta, tacho)?;
-    let m = extra_names.len();
-    for (c, (name, quantity, unit)) in extra_names.iter().enumerate() {
-        let samples = extra.iter().skip(c).step_by(m.max(1)).copied().collect();
-        recording.push_channel(name.as_str(), meta(quantity, unit, None), samples)?;
-    }
-    Ok(Simulation {
-        recording,
-        final_state: y,
-        stats,
-    })
+    Ok(recording)
 }
 
 /// One-sample pulses at the samples nearest each crossing of the angle through

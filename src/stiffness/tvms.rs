@@ -459,6 +459,28 @@ impl MeshStiffness {
         e
     }
 
+    /// Profile deviations (material added along the flank normal, m) of the pair's
+    /// pinion and gear flanks at its roll lengths: the two parts of the kinematic
+    /// error that are flank geometry (the contact model applies them to the flanks).
+    pub fn profile_errors_m(&self, pair: &ContactPair) -> (f64, f64) {
+        (
+            self.pinion.profile_error(pair.pinion_tooth, pair.pinion_roll_m),
+            self.gear.profile_error(pair.gear_tooth, pair.gear_roll_m),
+        )
+    }
+
+    /// Whether any tooth of the pinion (first) or the gear (second) has a profile deviation.
+    pub fn has_profile_deviations(&self) -> (bool, bool) {
+        let any = |side: &GearSide| side.deviations.iter().any(|d| !d.is_empty());
+        (any(&self.pinion), any(&self.gear))
+    }
+
+    /// Eccentricities (offset m, phase rad) of the pinion's and the gear's toothing,
+    /// as `kinematic_error` uses them.
+    pub fn eccentricities(&self) -> [Option<(f64, f64)>; 2] {
+        [self.pinion.eccentricity, self.gear.eccentricity]
+    }
+
     /// Pairs in contact at pinion angle θ with their stiffness and kinematic error.
     pub fn pairs_at(&self, pinion_angle_rad: f64, scratch: &mut Vec<ContactPair>, out: &mut Vec<PairState>) {
         self.geometry.pairs_at(pinion_angle_rad, scratch);

@@ -1,0 +1,50 @@
+//! The contact-based model (issue 4 §2): the rig's gears as rapier rigid
+//! bodies whose tooth contact is compliant, found from the geometry and
+//! stiffened by the TVMS module.
+//!
+//! - [`flank`]: the exact involute flanks and their contact (conjugate, tip
+//!   corner, coast side through the backlash) — the model's narrow phase;
+//! - [`model`]: the description built from a `Rig` (parameters identical to the
+//!   6-DOF lumped model's) and the forces of one instant;
+//! - [`world`]: the rapier world — bodies, per-tooth convex pieces, and the
+//!   [`world::ToothContactHook`] that keeps rapier's rigid response out of the
+//!   gear-pair contacts;
+//! - [`simulate`]: the time loop, sampled like a recording.
+//!
+//! Geometric resolution: the forces use the closed-form flanks, so the overlap
+//! is resolved to f64 rounding (~1e-17 m; ~1e-12 m from the cumulative angle
+//! after an hour), not to a tessellation. A faceted flank would add a ripple of
+//! its chord sag L²/(8ρ) at the facet-passing frequency — 5 µm for rig A's
+//! pinion hulls of 8 points per flank, as large as the mean overlap itself —
+//! which is why the convex pieces only select the pairs to test.
+
+pub mod flank;
+pub mod model;
+pub mod simulate;
+pub mod world;
+
+pub use flank::{ContactKind, FlankContact, FlankSide, MeshFlanks, Pose2};
+pub use model::{CandidateSource, ContactModel, ContactOptions, LoadedToothContact, PairForces, PairState};
+pub use simulate::{simulate_contact, ContactRun, ContactRunOptions, ContactStats};
+
+use thiserror::Error;
+
+/// Errors of the contact model.
+#[derive(Debug, Error)]
+pub enum ContactError {
+    /// The scene describes something the contact model cannot take.
+    #[error("{0}: {1}")]
+    Scene(String, String),
+    /// A parameter or option is out of range.
+    #[error("contact model: {0}")]
+    Invalid(String),
+    /// Building the parameters through the lumped model failed.
+    #[error(transparent)]
+    Lumped(#[from] crate::lumped::LumpedError),
+    /// The state became non-finite.
+    #[error("the contact simulation diverged at t = {time_s:.6} s (non-finite state): try a smaller time step")]
+    Diverged {
+        /// Simulated time, s.
+        time_s: f64,
+    },
+}

@@ -1,0 +1,508 @@
+//! The contact model's description, built once from a [`Rig`]: bodies, supports,
+//! drive, the mesh's flanks and its stiffness tables, and the forces of one
+//! instant.
+//!
+//! "Identical parameters" with the lumped models is by construction: the
+//! masses, inertias, supports, mesh damping, friction, backlash, drive and speed
+//! regulation are those that [`Lumped6::from_rig`] takes from the scene, and the
+//! tooth-pair stiffness is the same pair-resolved TVMS table (`PairTable`) the
+//! lumped models sum. What differs is where and whether the teeth touch: the
+//! contact model finds every contact from the exact flanks of the bodies'
+//! current poses ([`super::flank`]) instead of from the nominal pinion angle.
+//!
+//! Forces of one instant (all in the mesh frame: origin at the pinion's link
+//! origin, x along the line of centres, z along the shafts):
+//! - tooth contact, per overlapping tooth pair i with overlap p_i > 0:
+//!   F_i = k_i p_i + c_m ṗ_i k_i / Σ_contacts k, cut at zero (a contact does not
+//!   pull), along the contact normal at the contact point; k_i the single-pair
+//!   stiffness of that pair at that roll length (faults included), c_m the mesh
+//!   damping of the rig A sheet (ζ of 2√(k̄ m_e)), shared as the lumped models
+//!   share it; friction μ F_i against the sliding velocity, regularised as
+//!   tanh(v / v₀) with v₀ = 1 mm/s (sliding speeds are ~1 m/s away from the
+//!   pitch point, where the lumped models reverse the friction);
+//! - bearings: −K (c − c₀) − C ċ at each gear centre, K and C diagonal in the
+//!   line-of-action frame (the lumped models' convention: the scene's kx is
+//!   across the LOA, ky along it);
+//! - drive: the input torque on the pinion, the balanced load torque on the
+//!   gear, both +z (against the gear's rotation), and the speed regulation of
+//!   the lumped models on the rigid rotation (`SpeedGovernor`).
+
+use std::f64::consts::PI;
+
+use super::flank::{ContactKind, FlankContact, MeshFlanks, Pose2};
+use super::ContactError;
+use crate::gear::ContactPair;
+use crate::lumped::pair_table::PairTable;
+use crate::lumped::{Lumped6, StiffnessSource};
+use crate::scene::Rig;
+use crate::stiffness::{MeshStiffness, TvmsOptions};
+
+/// Velocity scale of the friction regularisation v₀, m/s.
+const FRICTION_REGULARISATION_M_PER_S: f64 = 1e-3;
+
+/// Options of the contact model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactOptions {
+    /// Time step, s (default `None`: from the highest natural frequency, see
+    /// [`ContactModel::physics_time_step_s`]).
+    pub time_step_s: Option<f64>,
+    /// Tip-corner contact off the line of action (default true; false keeps only
+    /// conjugate flank contact, for comparison).
+    pub corner_contact: bool,
+    /// Which tooth pairs are tested each step (default: rapier's narrow phase).
+    pub candidates: CandidateSource,
+}
+
+impl Default for ContactOptions {
+    fn default() -> Self {
+        ContactOptions {
+            time_step_s: None,
+            corner_contact: true,
+            candidates: CandidateSource::Rapier,
+        }
+    }
+}
+
+/// Where the tooth pairs to test come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CandidateSource {
+    /// The tooth pairs whose convex pieces rapier's narrow phase finds within its
+    /// prediction distance (one step behind the poses: the margin covers it).
+    Rapier,
+    /// The pairs that face each other on the current line of action (closed form).
+    Kinematic,
+}
+
+/// State of the two gear bodies in the mesh frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairState {
+    /// Pinion centre (rotation axis) and cumulative angle, m, m, rad.
+    pub pinion: [f64; 3],
+    /// Pinion velocity: ẋ, ẏ (m/s), ω (rad/s).
+    pub pinion_rate: [f64; 3],
+    /// Gear centre and cumulative angle.
+    pub gear: [f64; 3],
+    /// Gear velocity.
+    pub gear_rate: [f64; 3],
+}
+
+/// One tooth contact carrying load.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadedToothContact {
+    /// The geometry of the contact.
+    pub contact: FlankContact,
+    /// Pinion and gear tooth.
+    pub teeth: (u32, u32),
+    /// Drive (true) or coast flanks.
+    pub drive: bool,
+    /// Pair stiffness there, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Normal force on the gear (elastic + damping), N.
+    pub normal_force_n: f64,
+    /// Friction force on the gear along the flank tangent, N.
+    pub friction_force_n: f64,
+}
+
+/// Forces of one instant in the mesh frame: [f_x, f_y, torque_z] per body.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PairForces {
+    /// On the pinion, N, N, N·m.
+    pub pinion: [f64; 3],
+    /// On the gear.
+    pub gear: [f64; 3],
+    /// Total normal mesh force (drive flanks positive, coast negative), N.
+    pub mesh_force_n: f64,
+    /// The loaded contacts.
+    pub contacts: Vec<LoadedToothContact>,
+}
+
+/// The contact model of one mesh of a rig.
+#[derive(Debug, Clone)]
+pub struct ContactModel {
+    /// The lumped model of the same mesh: the source of every parameter.
+    pub lumped: Lumped6,
+    /// The flanks.
+    pub flanks: MeshFlanks,
+    /// Stiffness tables (pair-resolved TVMS).
+    pub stiffness: MeshStiffness,
+    table: PairTable,
+    /// Pinion and gear link names.
+    pub links: (String, String),
+    /// World position of the pinion's link origin (the mesh frame's origin), m.
+    pub origin_m: [f64; 3],
+    /// Angle of the line of centres in the world xy plane, rad.
+    pub centre_line_rad: f64,
+    /// Rest position of the gear centre in the mesh frame (a, 0), m.
+    pub gear_rest_m: [f64; 2],
+    /// LOA frame in the mesh frame: x̂ (towards T1), ŷ (along the LOA).
+    pub loa_frame: ([f64; 2], [f64; 2]),
+    /// Eccentric offsets of the toothings in their body frames (x, y), m.
+    eccentric_offsets_m: ([f64; 2], [f64; 2]),
+    /// Backlash along the LOA, m (0 where the scene gives none).
+    pub backlash_m: f64,
+    /// Options.
+    pub options: ContactOptions,
+    has_deviations: (bool, bool),
+}
+
+impl ContactModel {
+    /// The contact model of mesh `mesh_name` of `rig`.
+    pub fn from_rig(rig: &Rig, mesh_name: &str, options: ContactOptions) -> Result<Self, ContactError> {
+        let tvms = TvmsOptions::default();
+        let lumped = Lumped6::from_rig(rig, mesh_name, &tvms)?;
+        let StiffnessSource::Tvms(ms) = &lumped.mesh.stiffness else {
+            return Err(ContactError::Invalid("the mesh has no TVMS tables".into()));
+        };
+        let stiffness = (**ms).clone();
+        let table = lumped
+            .mesh
+            .table
+            .clone()
+            .unwrap_or_else(|| PairTable::new(&stiffness, tvms.table_points));
+        let mesh = rig
+            .mesh(mesh_name)
+            .ok_or_else(|| ContactError::Invalid(format!("no mesh `{mesh_name}`")))?;
+        let link_of = |gear: &str| rig.gear(gear).map(|g| g.link.clone()).unwrap_or_default();
+        let links = (link_of(&mesh.spec.pinion.name), link_of(&mesh.spec.gear.name));
+        let origin = |link: &str| -> Result<[f64; 3], ContactError> {
+            let j = rig.joints().iter().find(|j| j.child == link).ok_or_else(|| {
+                ContactError::Scene(
+                    rig.source().display().to_string(),
+                    format!("link `{link}` has no joint"),
+                )
+            })?;
+            let axis = j.axis.normalize();
+            if (axis.z.abs() - 1.0).abs() > 1e-9 || j.rpy_rad.norm() > 1e-12 {
+                return Err(ContactError::Scene(
+                    rig.source().display().to_string(),
+                    format!(
+                        "joint `{}`: the contact model takes shafts along z with no rotated origin (axis {:?})",
+                        j.name, j.axis
+                    ),
+                ));
+            }
+            if rig.joints().iter().any(|p| p.child == j.parent) {
+                return Err(ContactError::Scene(
+                    rig.source().display().to_string(),
+                    format!("joint `{}`: the gear's link must hang on the root link", j.name),
+                ));
+            }
+            Ok([j.origin_m.x, j.origin_m.y, j.origin_m.z])
+        };
+        let (po, go) = (origin(&links.0)?, origin(&links.1)?);
+        let (dx, dy) = (go[0] - po[0], go[1] - po[1]);
+        let a = stiffness.geometry.centre_distance_m;
+        if ((dx.hypot(dy)) - a).abs() > 1e-6 * a || (go[2] - po[2]).abs() > 1e-9 {
+            return Err(ContactError::Scene(
+                rig.source().display().to_string(),
+                format!(
+                    "the links `{}` and `{}` sit {:.6} m apart in the scene, the mesh's centre distance is {a:.6} m",
+                    links.0,
+                    links.1,
+                    dx.hypot(dy)
+                ),
+            ));
+        }
+        let aw = stiffness.geometry.working_pressure_angle_rad;
+        let [ecc_p, ecc_g] = stiffness.eccentricities();
+        // Offsets whose LOA components are the lumped models' e sin(θ − φ) (pinion)
+        // and e sin(θ/i − φ) (gear): body angles −φ − α_w and φ − α_w (see flank.rs).
+        let offset = |e: Option<(f64, f64)>, angle: &dyn Fn(f64) -> f64| {
+            e.map(|(m, phase)| [m * angle(phase).cos(), m * angle(phase).sin()])
+                .unwrap_or([0.0, 0.0])
+        };
+        let eccentric_offsets_m = (offset(ecc_p, &|ph| -ph - aw), offset(ecc_g, &|ph| ph - aw));
+        let has_deviations = stiffness.has_profile_deviations();
+        Ok(ContactModel {
+            flanks: MeshFlanks::new(&stiffness.geometry),
+            backlash_m: lumped.params.mesh.backlash_m.unwrap_or(0.0),
+            lumped,
+            table,
+            links,
+            origin_m: po,
+            centre_line_rad: dy.atan2(dx),
+            gear_rest_m: [a, 0.0],
+            loa_frame: ([aw.cos(), -aw.sin()], [aw.sin(), aw.cos()]),
+            eccentric_offsets_m,
+            options,
+            has_deviations,
+            stiffness,
+        })
+    }
+
+    /// The time step the physics needs, s: ω_max Δt ≤ 0.2 for the highest natural
+    /// frequency of the linearised pair (symplectic Euler: stable below 2, and the
+    /// frequency error (ωΔt)²/24 stays below 0.2 % on the highest mode and below
+    /// 0.01 % on the modes under the fifth mesh harmonic).
+    pub fn physics_time_step_s(&self) -> Result<f64, ContactError> {
+        let m = crate::lumped::modes(&self.lumped)?;
+        let f_max = m.frequencies_hz.iter().copied().fold(0.0, f64::max);
+        if f_max <= 0.0 {
+            return Err(ContactError::Invalid("the model has no elastic mode".into()));
+        }
+        Ok(0.2 / (2.0 * PI * f_max))
+    }
+
+    /// Offset of the pinion's (`true`) or the gear's toothing centre from its
+    /// rotation axis in the body frame, m (zero without eccentricity).
+    pub fn eccentric_offset_m(&self, pinion: bool) -> [f64; 2] {
+        if pinion {
+            self.eccentric_offsets_m.0
+        } else {
+            self.eccentric_offsets_m.1
+        }
+    }
+
+    /// Masses and polar inertias (pinion, gear), kg and kg·m².
+    pub fn bodies(&self) -> ([f64; 2], [f64; 2]) {
+        let p = &self.lumped.params;
+        (
+            [p.pinion.mass_kg, p.pinion.polar_inertia_kg_m2],
+            [p.gear.mass_kg, p.gear.polar_inertia_kg_m2],
+        )
+    }
+
+    /// The lumped coordinates q = (x_p, y_p, θ_p, x_g, y_g, θ_g) and their rates
+    /// of a state at time t (θ relative to the nominal rotation).
+    pub fn lumped_coordinates(&self, t: f64, s: &PairState) -> ([f64; 6], [f64; 6]) {
+        let (xh, yh) = self.loa_frame;
+        let omega = self.lumped.params.operating.pinion_speed_rad_s;
+        let ratio = self.stiffness.geometry.gear.base_radius_m / self.stiffness.geometry.pinion.base_radius_m;
+        let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+        let (dp, dg) = (
+            [s.pinion[0], s.pinion[1]],
+            [s.gear[0] - self.gear_rest_m[0], s.gear[1] - self.gear_rest_m[1]],
+        );
+        let (vp, vg) = ([s.pinion_rate[0], s.pinion_rate[1]], [s.gear_rate[0], s.gear_rate[1]]);
+        (
+            [
+                dot(dp, xh),
+                dot(dp, yh),
+                s.pinion[2] - omega * t,
+                dot(dg, xh),
+                dot(dg, yh),
+                s.gear[2] + omega * t / ratio,
+            ],
+            [
+                dot(vp, xh),
+                dot(vp, yh),
+                s.pinion_rate[2] - omega,
+                dot(vg, xh),
+                dot(vg, yh),
+                s.gear_rate[2] + omega / ratio,
+            ],
+        )
+    }
+
+    /// The state of lumped coordinates (q, q̇) at time t.
+    pub fn state_of_lumped(&self, t: f64, q: &[f64], v: &[f64]) -> PairState {
+        let (xh, yh) = self.loa_frame;
+        let omega = self.lumped.params.operating.pinion_speed_rad_s;
+        let ratio = self.stiffness.geometry.gear.base_radius_m / self.stiffness.geometry.pinion.base_radius_m;
+        let vec = |x: f64, y: f64| [x * xh[0] + y * yh[0], x * xh[1] + y * yh[1]];
+        let (dp, dg, vp, vg) = (vec(q[0], q[1]), vec(q[3], q[4]), vec(v[0], v[1]), vec(v[3], v[4]));
+        PairState {
+            pinion: [dp[0], dp[1], omega * t + q[2]],
+            pinion_rate: [vp[0], vp[1], omega + v[2]],
+            gear: [
+                self.gear_rest_m[0] + dg[0],
+                self.gear_rest_m[1] + dg[1],
+                -omega * t / ratio + q[5],
+            ],
+            gear_rate: [vg[0], vg[1], -omega / ratio + v[5]],
+        }
+    }
+
+    /// The dynamic transmission error of the lumped models, δ = y_p + R_bp θ_p −
+    /// y_g + R_bg θ_g, m, at time t.
+    pub fn dte_m(&self, t: f64, s: &PairState) -> f64 {
+        let (q, _) = self.lumped_coordinates(t, s);
+        self.lumped.dte_m(&q)
+    }
+
+    /// Static transmission error at pinion angle θ under the drive's input torque:
+    /// the pinion's advance r_bp Δθ (m, along the LOA) over the rigid gear at its
+    /// nominal angle, centres at rest, such that the tooth contacts found by
+    /// the geometry balance the input torque. The contact model's counterpart of
+    /// `MeshStiffness::loaded_contact`. None when no contact can carry it.
+    pub fn static_transmission_error_m(&self, pinion_angle_rad: f64) -> Option<f64> {
+        let torque = self.lumped.params.operating.pinion_torque_nm;
+        let rbp = self.stiffness.geometry.pinion.base_radius_m;
+        let ratio = self.stiffness.geometry.gear.base_radius_m / rbp;
+        let mut out = PairForces::default();
+        let (mut drive, mut coast) = (Vec::new(), Vec::new());
+        // Resisting torque on the pinion at approach δ (contacts only).
+        let mut resisting = |delta: f64| {
+            let s = PairState {
+                pinion: [0.0, 0.0, pinion_angle_rad + delta / rbp],
+                gear: [self.gear_rest_m[0], self.gear_rest_m[1], -pinion_angle_rad / ratio],
+                ..PairState::default()
+            };
+            let (tp, tg) = self.toothing_poses(&s);
+            self.flanks.facing_pairs(&tp, &tg, 2e-3, &mut drive);
+            self.flanks.facing_coast_pairs(&tp, &tg, 2e-3, &mut coast);
+            out.pinion = [0.0; 3];
+            out.gear = [0.0; 3];
+            out.mesh_force_n = 0.0;
+            out.contacts.clear();
+            self.tooth_forces(&s, &drive, &coast, &mut out);
+            -out.pinion[2]
+        };
+        let (mut lo, mut hi) = (-50e-6, 50e-6);
+        if resisting(hi) < torque {
+            return None;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if resisting(mid) < torque {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo < 1e-15 {
+                break;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+
+    /// Toothing placements of a state (the eccentric offsets turned with the bodies).
+    pub fn toothing_poses(&self, s: &PairState) -> (Pose2, Pose2) {
+        let place = |c: [f64; 3], off: [f64; 2]| {
+            let (sn, cs) = c[2].sin_cos();
+            Pose2 {
+                centre_m: [c[0] + cs * off[0] - sn * off[1], c[1] + sn * off[0] + cs * off[1]],
+                angle_rad: c[2],
+            }
+        };
+        (
+            place(s.pinion, self.eccentric_offsets_m.0),
+            place(s.gear, self.eccentric_offsets_m.1),
+        )
+    }
+
+    /// Tooth-contact, bearing and drive forces at time t, testing the tooth
+    /// pairs `drive` (drive flanks) and `coast` (coast flanks).
+    pub fn forces(&self, t: f64, s: &PairState, drive: &[(u32, u32)], coast: &[(u32, u32)], out: &mut PairForces) {
+        out.pinion = [0.0; 3];
+        out.gear = [0.0; 3];
+        out.mesh_force_n = 0.0;
+        out.contacts.clear();
+        self.tooth_forces(s, drive, coast, out);
+        self.support_and_drive(t, s, out);
+    }
+
+    fn tooth_forces(&self, s: &PairState, drive: &[(u32, u32)], coast: &[(u32, u32)], out: &mut PairForces) {
+        let (p, g) = self.toothing_poses(s);
+        let ms = &self.stiffness;
+        for (pairs, is_drive) in [(drive, true), (coast, false)] {
+            for &(tp, tg) in pairs {
+                let c = if is_drive {
+                    let dev_p = |roll: f64| {
+                        if self.has_deviations.0 {
+                            ms.profile_errors_m(&pair(tp, tg, roll, 0.0)).0
+                        } else {
+                            0.0
+                        }
+                    };
+                    let dev_g = |roll: f64| {
+                        if self.has_deviations.1 {
+                            ms.profile_errors_m(&pair(tp, tg, 0.0, roll)).1
+                        } else {
+                            0.0
+                        }
+                    };
+                    self.flanks.drive_contact(&p, &g, tp, tg, &dev_p, &dev_g)
+                } else {
+                    self.flanks.coast_contact(&p, &g, tp, tg, self.backlash_m)
+                };
+                let Some(c) = c else { continue };
+                if c.gap_m >= 0.0 || (!self.options.corner_contact && c.kind != ContactKind::Conjugate) {
+                    continue;
+                }
+                let k = self.table.pair_stiffness(&pair(tp, tg, c.pinion_roll_m, c.gear_roll_m));
+                if k <= 0.0 {
+                    continue;
+                }
+                out.contacts.push(LoadedToothContact {
+                    contact: c,
+                    teeth: (tp, tg),
+                    drive: is_drive,
+                    stiffness_n_per_m: k,
+                    normal_force_n: 0.0,
+                    friction_force_n: 0.0,
+                });
+            }
+        }
+        let k_sum: f64 = out.contacts.iter().map(|c| c.stiffness_n_per_m).sum();
+        let c_m = self.lumped.mesh.damping_n_s_per_m;
+        let mu = self.lumped.mesh.friction_coefficient;
+        for lc in out.contacts.iter_mut() {
+            let c = &lc.contact;
+            let (n, pt) = (c.normal, c.point_m);
+            // Velocities of the contact point as a point of each body.
+            let vel = |body: [f64; 3], rate: [f64; 3]| {
+                [
+                    rate[0] - rate[2] * (pt[1] - body[1]),
+                    rate[1] + rate[2] * (pt[0] - body[0]),
+                ]
+            };
+            let (vp, vg) = (vel(s.pinion, s.pinion_rate), vel(s.gear, s.gear_rate));
+            let rel = [vp[0] - vg[0], vp[1] - vg[1]];
+            // Overlap rate: the pinion's point advancing on the gear's along n.
+            let overlap_rate = rel[0] * n[0] + rel[1] * n[1];
+            let f_n = (lc.stiffness_n_per_m * -c.gap_m + c_m * overlap_rate * lc.stiffness_n_per_m / k_sum).max(0.0);
+            let tangent = [-n[1], n[0]];
+            let slide = rel[0] * tangent[0] + rel[1] * tangent[1];
+            // Friction on the gear drags it along the pinion's sliding direction.
+            let f_t = mu * f_n * (slide / FRICTION_REGULARISATION_M_PER_S).tanh();
+            lc.normal_force_n = f_n;
+            lc.friction_force_n = f_t;
+            let f = [f_n * n[0] + f_t * tangent[0], f_n * n[1] + f_t * tangent[1]];
+            add_force(&mut out.gear, s.gear, pt, f);
+            add_force(&mut out.pinion, s.pinion, pt, [-f[0], -f[1]]);
+            out.mesh_force_n += if lc.drive { f_n } else { -f_n };
+        }
+    }
+
+    fn support_and_drive(&self, t: f64, s: &PairState, out: &mut PairForces) {
+        let params = &self.lumped.params;
+        let (xh, yh) = self.loa_frame;
+        let (q, v) = self.lumped_coordinates(t, s);
+        for (body, sup, (x, y, vx, vy)) in [
+            (&mut out.pinion, &params.pinion_support, (q[0], q[1], v[0], v[1])),
+            (&mut out.gear, &params.gear_support, (q[3], q[4], v[3], v[4])),
+        ] {
+            let fx = -sup.kx_n_per_m * x - sup.cx_n_s_per_m * vx;
+            let fy = -sup.ky_n_per_m * y - sup.cy_n_s_per_m * vy;
+            body[0] += fx * xh[0] + fy * yh[0];
+            body[1] += fx * xh[1] + fy * yh[1];
+        }
+        out.pinion[2] += params.operating.pinion_torque_nm;
+        out.gear[2] += self.lumped.gear_torque_nm;
+        if let Some(gov) = &self.lumped.governor {
+            let mut acc = [0.0; 6];
+            gov.apply(&q, &v, &mut acc);
+            out.pinion[2] += params.pinion.polar_inertia_kg_m2 * acc[2];
+            out.gear[2] += params.gear.polar_inertia_kg_m2 * acc[5];
+        }
+    }
+}
+
+fn pair(tp: u32, tg: u32, pinion_roll_m: f64, gear_roll_m: f64) -> ContactPair {
+    ContactPair {
+        mesh_index: 0,
+        pinion_tooth: tp,
+        gear_tooth: tg,
+        pinion_roll_m,
+        gear_roll_m,
+    }
+}
+
+/// Adds force f at point pt to a body centred at `centre`: [f_x, f_y, τ_z].
+#[inline]
+fn add_force(acc: &mut [f64; 3], centre: [f64; 3], pt: [f64; 2], f: [f64; 2]) {
+    acc[0] += f[0];
+    acc[1] += f[1];
+    acc[2] += (pt[0] - centre[0]) * f[1] - (pt[1] - centre[1]) * f[0];
+}

@@ -1,0 +1,308 @@
+//! Time simulation of the contact model, sampled like a recording (the same
+//! channels, start and settling as `lumped::simulate`).
+//!
+//! The run starts at t = −settle_s from the lumped model's static equilibrium
+//! (identical parameters: the contact model's equilibrium differs from it only
+//! by what the geometry adds, which the settling time lets decay), steps at
+//! the physics time step Δt = T_s / n with n the smallest integer that keeps
+//! Δt at or below [`ContactModel::physics_time_step_s`], and samples the probes
+//! at every n-th step from t = 0. Each step: read the poses, find the tooth
+//! pairs to test (rapier's manifolds of the last step, or the closed-form
+//! facing pairs), compute the forces of this instant, sample if due, step
+//! rapier.
+
+use std::time::Instant;
+
+use super::model::{CandidateSource, ContactModel, PairForces, PairState};
+use super::world::ContactWorld;
+use super::ContactError;
+use crate::lumped::simulate::probe_recording;
+use crate::lumped::{static_equilibrium, Probes, Simulation, StaticOptions};
+use crate::motion::{BodyPose, ContactSample, MotionFrame, MotionTrace};
+use crate::solve::SolveStats;
+
+/// Roll-length margin of the closed-form pair selection, m: beyond the active
+/// profile by more than the corner contact reaches (~0.4 mm at rig A's load).
+const KINEMATIC_MARGIN_M: f64 = 2e-3;
+
+/// Options of a contact run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactRunOptions {
+    /// Recorded duration, s.
+    pub duration_s: f64,
+    /// Integrated and discarded before recording, s (default 0.1).
+    pub settle_s: f64,
+    /// Probe sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Motion frames per simulated second in the [`MotionTrace`] (0: none; default 500).
+    pub motion_rate_hz: f64,
+    /// Time the stages of each step (rapier's counters and the force computation).
+    pub profile: bool,
+}
+
+impl ContactRunOptions {
+    /// `duration_s` at `sample_rate_hz`, 0.1 s settling, 500 motion frames/s.
+    pub fn new(duration_s: f64, sample_rate_hz: f64) -> Self {
+        ContactRunOptions {
+            duration_s,
+            settle_s: 0.1,
+            sample_rate_hz,
+            motion_rate_hz: 500.0,
+            profile: false,
+        }
+    }
+}
+
+/// Where the time of a run went.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactStats {
+    /// Time steps taken (settling included).
+    pub steps: usize,
+    /// The time step, s.
+    pub time_step_s: f64,
+    /// Wall time of the whole run, s.
+    pub wall_s: f64,
+    /// Wall time in the tooth-pair selection and force computation (the
+    /// contact law: exact flanks, TVMS lookups, damping, friction), s.
+    pub forces_s: f64,
+    /// Wall time in rapier's pipeline step, s.
+    pub rapier_s: f64,
+    /// Of which (with `profile`): broad phase, narrow phase, solver and
+    /// integration, s.
+    pub broad_phase_s: f64,
+    /// Narrow phase (rapier's hull–hull manifolds of the tooth pieces), s.
+    pub narrow_phase_s: f64,
+    /// Solver (velocity and position integration), s.
+    pub solver_s: f64,
+    /// Mean tooth pairs tested per step (drive and coast).
+    pub candidates_per_step: f64,
+    /// Mean loaded contacts per step.
+    pub contacts_per_step: f64,
+    /// Times the contact hook filtered the gear pair.
+    pub hook_calls: usize,
+}
+
+/// The mesh state at one probe sample.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MeshSample {
+    /// Total stiffness of the loaded tooth contacts, N/m.
+    pub contact_stiffness_n_per_m: f64,
+    /// Pinion teeth in loaded contact (drive or coast).
+    pub loaded_pinion_teeth: Vec<u32>,
+    /// Loaded contacts on the coast flanks.
+    pub coast_contacts: usize,
+    /// Loaded tip-corner contacts (off the line of action).
+    pub corner_contacts: usize,
+}
+
+/// A contact run: the recording (as the lumped models give it), the motion and
+/// where the time went.
+#[derive(Debug, Clone)]
+pub struct ContactRun {
+    /// The mesh state at each probe sample (same length as the channels).
+    pub mesh: Vec<MeshSample>,
+    /// Channels `acc_x`, `acc_y`, `dte`, `mesh_force`, `tacho` at the sample rate.
+    pub simulation: Simulation,
+    /// Poses of the two links and the loaded tooth contacts, decimated.
+    pub motion: MotionTrace,
+    /// Cost.
+    pub stats: ContactStats,
+}
+
+/// Runs the contact model; `progress` receives the fraction done now and then.
+pub fn simulate_contact(
+    model: &ContactModel,
+    opts: &ContactRunOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<ContactRun, ContactError> {
+    let fs = opts.sample_rate_hz;
+    if !(fs.is_finite() && fs > 0.0 && opts.duration_s.is_finite() && opts.duration_s > 0.0) {
+        return Err(ContactError::Invalid(format!(
+            "duration {} s and sample rate {fs} Hz must be positive",
+            opts.duration_s
+        )));
+    }
+    if !(opts.settle_s.is_finite() && opts.settle_s >= 0.0) {
+        return Err(ContactError::Invalid(format!(
+            "settling time must be non-negative, got {}",
+            opts.settle_s
+        )));
+    }
+    let dt_max = match model.options.time_step_s {
+        Some(dt) if dt.is_finite() && dt > 0.0 => dt,
+        Some(dt) => return Err(ContactError::Invalid(format!("time step must be positive, got {dt}"))),
+        None => model.physics_time_step_s()?,
+    };
+    let per_sample = ((1.0 / fs) / dt_max).ceil().max(1.0) as usize;
+    let dt = 1.0 / fs / per_sample as f64;
+    let settle_samples = (opts.settle_s * fs).round() as usize;
+    let samples = (opts.duration_s * fs).round() as usize;
+    let total_steps = (settle_samples + samples) * per_sample;
+    let t0 = -(settle_samples as f64) / fs;
+
+    let eq = static_equilibrium(&model.lumped, &StaticOptions::default())?;
+    let (q, v) = eq.state.split_at(6);
+    let start = model.state_of_lumped(t0, q, v);
+    let mut world = ContactWorld::new(model, &start, dt)?;
+    if opts.profile {
+        world.enable_counters();
+    }
+
+    let (pin, _) = model.bodies();
+    let (xh, yh) = model.loa_frame;
+    let motion_every = if opts.motion_rate_hz > 0.0 {
+        ((fs / opts.motion_rate_hz).round() as usize).max(1)
+    } else {
+        usize::MAX
+    };
+    let mut motion = MotionTrace::new(vec![model.links.0.clone(), model.links.1.clone()]);
+    let mut probes: Vec<Probes> = Vec::with_capacity(samples);
+    let mut mesh: Vec<MeshSample> = Vec::with_capacity(samples);
+    let mut forces = PairForces::default();
+    let (mut drive, mut coast) = (Vec::new(), Vec::new());
+    let mut stats = ContactStats {
+        time_step_s: dt,
+        ..ContactStats::default()
+    };
+    let (mut n_candidates, mut n_contacts) = (0usize, 0usize);
+    let started = Instant::now();
+    let report_every = (total_steps / 100).max(1);
+    let mut state = start;
+    for step in 0..total_steps {
+        let t = t0 + step as f64 * dt;
+        if step > 0 {
+            state = world.state();
+        }
+        let tf = Instant::now();
+        let (p, g) = model.toothing_poses(&state);
+        match model.options.candidates {
+            CandidateSource::Rapier => {
+                world.candidates(&mut drive);
+                coast.clone_from(&drive);
+            }
+            CandidateSource::Kinematic => {
+                model.flanks.facing_pairs(&p, &g, KINEMATIC_MARGIN_M, &mut drive);
+                model.flanks.facing_coast_pairs(&p, &g, KINEMATIC_MARGIN_M, &mut coast);
+            }
+        }
+        model.forces(t, &state, &drive, &coast, &mut forces);
+        n_candidates += drive.len() + coast.len();
+        n_contacts += forces.contacts.len();
+        stats.forces_s += tf.elapsed().as_secs_f64();
+        if !state_is_finite(&state) {
+            return Err(ContactError::Diverged { time_s: t });
+        }
+        if step >= settle_samples * per_sample && (step - settle_samples * per_sample) % per_sample == 0 {
+            let k = (step - settle_samples * per_sample) / per_sample;
+            let a = [forces.pinion[0] / pin[0], forces.pinion[1] / pin[0]];
+            probes.push(Probes {
+                pinion_acc_x: a[0] * xh[0] + a[1] * xh[1],
+                pinion_acc_y: a[0] * yh[0] + a[1] * yh[1],
+                dte_m: model.dte_m(t, &state),
+                mesh_force_n: forces.mesh_force_n,
+                pinion_angle_rad: state.pinion[2],
+            });
+            mesh.push(MeshSample {
+                contact_stiffness_n_per_m: forces.contacts.iter().map(|c| c.stiffness_n_per_m).sum(),
+                loaded_pinion_teeth: forces.contacts.iter().map(|c| c.teeth.0).collect(),
+                coast_contacts: forces.contacts.iter().filter(|c| !c.drive).count(),
+                corner_contacts: forces
+                    .contacts
+                    .iter()
+                    .filter(|c| c.contact.kind != super::flank::ContactKind::Conjugate)
+                    .count(),
+            });
+            if k % motion_every == 0 {
+                motion.frames.push(motion_frame(model, k as f64 / fs, &state, &forces));
+            }
+        }
+        let tr = Instant::now();
+        world.step(&forces.pinion, &forces.gear);
+        stats.rapier_s += tr.elapsed().as_secs_f64();
+        if opts.profile {
+            let [b, n, s, _] = world.rapier_times_ms();
+            stats.broad_phase_s += b * 1e-3;
+            stats.narrow_phase_s += n * 1e-3;
+            stats.solver_s += s * 1e-3;
+        }
+        if step % report_every == 0 {
+            progress(step as f64 / total_steps as f64);
+        }
+    }
+    progress(1.0);
+    stats.steps = total_steps;
+    stats.wall_s = started.elapsed().as_secs_f64();
+    stats.candidates_per_step = n_candidates as f64 / total_steps.max(1) as f64;
+    stats.contacts_per_step = n_contacts as f64 / total_steps.max(1) as f64;
+    stats.hook_calls = world.hook.calls();
+    let recording = probe_recording(&probes, &model.lumped.params.operating, fs)?;
+    let end = world.state();
+    let (q, v) = model.lumped_coordinates(t0 + total_steps as f64 * dt, &end);
+    Ok(ContactRun {
+        mesh,
+        simulation: Simulation {
+            recording,
+            final_state: q.iter().chain(v.iter()).copied().collect(),
+            stats: SolveStats {
+                steps: total_steps,
+                rejected: 0,
+                rhs_evals: total_steps,
+                switches: 0,
+            },
+        },
+        motion,
+        stats,
+    })
+}
+
+fn state_is_finite(s: &PairState) -> bool {
+    s.pinion
+        .iter()
+        .chain(&s.pinion_rate)
+        .chain(&s.gear)
+        .chain(&s.gear_rate)
+        .all(|v| v.is_finite())
+}
+
+/// The world poses of the links at state `s` (for loggers and renderers). The
+/// gear's pose carries its tooth 0 to polar angle π + β₀ (`MeshFlanks`).
+fn motion_frame(model: &ContactModel, time_s: f64, s: &PairState, f: &PairForces) -> MotionFrame {
+    let (sn, cs) = model.centre_line_rad.sin_cos();
+    let o = model.origin_m;
+    let world = |v: [f64; 2]| [o[0] + cs * v[0] - sn * v[1], o[1] + sn * v[0] + cs * v[1], o[2]];
+    let rot = |v: [f64; 2]| [cs * v[0] - sn * v[1], sn * v[0] + cs * v[1], 0.0];
+    let z = [0.0, 0.0, 1.0];
+    let gear_zero = model.flanks.gear.centre0_rad;
+    MotionFrame {
+        time_s,
+        poses: vec![
+            BodyPose::about_axis(
+                world([s.pinion[0], s.pinion[1]]),
+                z,
+                model.centre_line_rad + s.pinion[2],
+            ),
+            BodyPose::about_axis(
+                world([s.gear[0], s.gear[1]]),
+                z,
+                model.centre_line_rad + s.gear[2] + gear_zero,
+            ),
+        ],
+        contacts: f
+            .contacts
+            .iter()
+            .map(|c| {
+                let n = c.contact.normal;
+                let t = [-n[1], n[0]];
+                ContactSample {
+                    point_m: world(c.contact.point_m),
+                    force_n: rot([
+                        c.normal_force_n * n[0] + c.friction_force_n * t[0],
+                        c.normal_force_n * n[1] + c.friction_force_n * t[1],
+                    ]),
+                    pinion_tooth: c.teeth.0,
+                    gear_tooth: c.teeth.1,
+                }
+            })
+            .collect(),
+    }
+}

@@ -1,0 +1,297 @@
+//! The rapier world of a contact model: one dynamic rigid body per gear link
+//! with the scene's mass and inertia, each toothing a compound collider of one
+//! convex piece per tooth, and the tooth-contact hook.
+//!
+//! Rapier integrates the bodies (symplectic Euler, one solver iteration: no
+//! constraint is left to solve) and runs its broad and narrow phases on the
+//! tooth pieces; the [`ToothContactHook`] lets the gear-pair contacts through the
+//! narrow phase but keeps rapier's rigid response out of them, so the contact
+//! manifolds only name the tooth pairs within the prediction distance. The
+//! forces come from the exact flanks ([`super::flank`]) with the TVMS
+//! stiffness ([`super::model`]), applied as external forces before each step.
+//!
+//! Bodies move in their plane: the rig A data give radial supports only, so the
+//! axial translation and the tilts are locked (as in the 6-DOF lumped model).
+//!
+//! The convex pieces are the hulls of the involute part of each tooth (form to
+//! tip circle, `HULL_POINTS_PER_FLANK` points per flank, over the face width).
+//! They only select the pairs to test: a hull differs from the flank by its
+//! chord sag L²/(8ρ) (~5 µm for rig A's pinion), far inside the prediction
+//! distance, and never enters a force.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use rapier3d_f64::prelude::*;
+
+use super::model::{ContactModel, PairState};
+use super::ContactError;
+
+/// Points per flank of a tooth's convex piece.
+const HULL_POINTS_PER_FLANK: usize = 8;
+/// Prediction distance of the narrow phase, m: tooth pairs closer than this get a
+/// manifold. Rig A's pitch-line speed (4 m/s) moves a flank ~10 µm per step.
+pub const PREDICTION_DISTANCE_M: f64 = 0.3e-3;
+
+/// Keeps rapier's rigid response out of the gear-pair contacts.
+#[derive(Debug)]
+pub struct ToothContactHook {
+    colliders: (ColliderHandle, ColliderHandle),
+    calls: AtomicUsize,
+}
+
+impl ToothContactHook {
+    /// Times the hook was asked about the gear pair.
+    pub fn calls(&self) -> usize {
+        self.calls.load(Ordering::Relaxed)
+    }
+}
+
+impl PhysicsHooks for ToothContactHook {
+    fn filter_contact_pair(&self, context: &PairFilterContext) -> Option<SolverFlags> {
+        let pair = (context.collider1, context.collider2);
+        if pair == self.colliders || pair == (self.colliders.1, self.colliders.0) {
+            self.calls.fetch_add(1, Ordering::Relaxed);
+            // Manifolds computed (they name the tooth pairs), no rigid impulses:
+            // the compliant tooth force replaces them.
+            Some(SolverFlags::empty())
+        } else {
+            Some(SolverFlags::COMPUTE_RIGID_IMPULSES)
+        }
+    }
+}
+
+/// The rapier sets of one contact model.
+pub struct ContactWorld {
+    pipeline: PhysicsPipeline,
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    /// The hook.
+    pub hook: ToothContactHook,
+    handles: (RigidBodyHandle, RigidBodyHandle),
+    /// Cumulative angles (the bodies' quaternions only know them modulo 2π).
+    angles: (f64, f64),
+    /// World angle of the mesh frame's x axis (the line of centres), rad.
+    frame_rad: f64,
+    origin: [f64; 3],
+}
+
+impl ContactWorld {
+    /// Builds the world at state `s` with time step `dt_s`.
+    pub fn new(model: &ContactModel, s: &PairState, dt_s: f64) -> Result<Self, ContactError> {
+        let mut params = IntegrationParameters {
+            dt: dt_s,
+            num_solver_iterations: 1,
+            length_unit: 1.0,
+            normalized_prediction_distance: PREDICTION_DISTANCE_M,
+            normalized_max_linear_velocity: f64::MAX,
+            ..IntegrationParameters::default()
+        };
+        params.max_ccd_substeps = 0;
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let (pin, gear) = model.bodies();
+        let face = model.stiffness.geometry.pinion.spec.face_width_m;
+        let geo = &model.stiffness.geometry;
+        let mut handles = Vec::new();
+        let mut collider_handles = Vec::new();
+        for (body, side, gg, offset) in [
+            (pin, &model.flanks.pinion, &geo.pinion, model.eccentric_offset_m(true)),
+            (gear, &model.flanks.gear, &geo.gear, model.eccentric_offset_m(false)),
+        ] {
+            let inertia = Vector::new(body[1], body[1], body[1]);
+            let rb = RigidBodyBuilder::dynamic()
+                .locked_axes(
+                    LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
+                )
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, body[0], inertia))
+                .can_sleep(false)
+                .build();
+            let h = bodies.insert(rb);
+            let mut pieces = Vec::with_capacity(side.teeth as usize);
+            for tooth in 0..side.teeth {
+                let c = side.tooth_centre_rad(tooth);
+                let mut pts = Vec::with_capacity(4 * HULL_POINTS_PER_FLANK);
+                for i in 0..HULL_POINTS_PER_FLANK {
+                    let r = gg.form_radius_m
+                        + (gg.tip_radius_m - gg.form_radius_m) * i as f64 / (HULL_POINTS_PER_FLANK - 1) as f64;
+                    let psi = gg.half_tooth_angle_at(r);
+                    for a in [c + psi, c - psi] {
+                        for z in [-0.5 * face, 0.5 * face] {
+                            pts.push(Vector::new(offset[0] + r * a.cos(), offset[1] + r * a.sin(), z));
+                        }
+                    }
+                }
+                let shape = SharedShape::convex_hull(&pts).ok_or_else(|| {
+                    ContactError::Invalid(format!("tooth {tooth}: no convex hull of its involute part"))
+                })?;
+                pieces.push((Pose::IDENTITY, shape));
+            }
+            let collider = ColliderBuilder::compound(pieces)
+                .density(0.0)
+                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
+                .build();
+            collider_handles.push(colliders.insert_with_parent(collider, h, &mut bodies));
+            handles.push(h);
+        }
+        let hook = ToothContactHook {
+            colliders: (collider_handles[0], collider_handles[1]),
+            calls: AtomicUsize::new(0),
+        };
+        let mut world = ContactWorld {
+            pipeline: PhysicsPipeline::new(),
+            params,
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            hook,
+            handles: (handles[0], handles[1]),
+            angles: (s.pinion[2], s.gear[2]),
+            frame_rad: model.centre_line_rad,
+            origin: model.origin_m,
+        };
+        world.set_state(s);
+        // A step of zero length runs the collision detection only: the first candidates.
+        let dt = world.params.dt;
+        world.params.dt = 0.0;
+        world.step(&[0.0; 3], &[0.0; 3]);
+        world.params.dt = dt;
+        Ok(world)
+    }
+
+    fn to_world(&self, v: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.frame_rad.sin_cos();
+        [c * v[0] - s * v[1], s * v[0] + c * v[1]]
+    }
+
+    fn to_mesh(&self, v: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.frame_rad.sin_cos();
+        [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
+    }
+
+    /// Places both bodies at state `s`.
+    pub fn set_state(&mut self, s: &PairState) {
+        for (h, pos, rate) in [
+            (self.handles.0, s.pinion, s.pinion_rate),
+            (self.handles.1, s.gear, s.gear_rate),
+        ] {
+            let p = self.to_world([pos[0], pos[1]]);
+            let v = self.to_world([rate[0], rate[1]]);
+            let body = &mut self.bodies[h];
+            let pose = Pose::from_parts(
+                Vector::new(self.origin[0] + p[0], self.origin[1] + p[1], self.origin[2]),
+                Rotation::from_rotation_z(pos[2] + self.frame_rad),
+            );
+            body.set_position(pose, true);
+            body.set_linvel(Vector::new(v[0], v[1], 0.0), true);
+            body.set_angvel(Vector::new(0.0, 0.0, rate[2]), true);
+        }
+        self.angles = (s.pinion[2], s.gear[2]);
+    }
+
+    /// The bodies' state in the mesh frame, angles unwrapped from the last read.
+    pub fn state(&mut self) -> PairState {
+        let mut out = PairState::default();
+        for (i, h) in [self.handles.0, self.handles.1].into_iter().enumerate() {
+            let body = &self.bodies[h];
+            let t = body.translation();
+            let p = self.to_mesh([t.x - self.origin[0], t.y - self.origin[1]]);
+            let lv = body.linvel();
+            let v = self.to_mesh([lv.x, lv.y]);
+            let q = body.rotation();
+            let angle = 2.0 * q.z.atan2(q.w) - self.frame_rad;
+            let prev = if i == 0 { self.angles.0 } else { self.angles.1 };
+            let d = angle - prev;
+            let cumulative = prev + (d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round());
+            let w = body.angvel().z;
+            if i == 0 {
+                self.angles.0 = cumulative;
+                out.pinion = [p[0], p[1], cumulative];
+                out.pinion_rate = [v[0], v[1], w];
+            } else {
+                self.angles.1 = cumulative;
+                out.gear = [p[0], p[1], cumulative];
+                out.gear_rate = [v[0], v[1], w];
+            }
+        }
+        out
+    }
+
+    /// Applies forces [f_x, f_y, τ_z] (mesh frame) to the pinion and the gear and
+    /// advances one time step.
+    pub fn step(&mut self, pinion: &[f64; 3], gear: &[f64; 3]) {
+        for (h, f) in [(self.handles.0, pinion), (self.handles.1, gear)] {
+            let fw = self.to_world([f[0], f[1]]);
+            let body = &mut self.bodies[h];
+            body.reset_forces(false);
+            body.reset_torques(false);
+            body.add_force(Vector::new(fw[0], fw[1], 0.0), false);
+            body.add_torque(Vector::new(0.0, 0.0, f[2]), false);
+        }
+        self.pipeline.step(
+            Vector::ZERO,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &self.hook,
+            &(),
+        );
+    }
+
+    /// The tooth pairs (pinion tooth, gear tooth) that the narrow phase found
+    /// within the prediction distance at the start of the last step.
+    pub fn candidates(&self, out: &mut Vec<(u32, u32)>) {
+        out.clear();
+        let (cp, cg) = self.hook.colliders;
+        let Some(pair) = self.narrow_phase.contact_pair(cp, cg) else {
+            return;
+        };
+        let Some(rigid) = pair.rigid() else {
+            return;
+        };
+        let flipped = pair.collider1 != cp;
+        for m in &rigid.manifolds {
+            if m.points.is_empty() {
+                continue;
+            }
+            let (a, b) = (m.subshape1, m.subshape2);
+            out.push(if flipped { (b, a) } else { (a, b) });
+        }
+    }
+
+    /// Rapier's own timers of the last step, ms: (broad phase, narrow phase, solver, whole step).
+    pub fn rapier_times_ms(&self) -> [f64; 4] {
+        let c = &self.pipeline.counters;
+        [
+            c.cd.broad_phase_time.time_ms(),
+            c.cd.narrow_phase_time.time_ms(),
+            c.stages.solver_time.time_ms(),
+            c.step_time.time_ms(),
+        ]
+    }
+
+    /// Turns rapier's stage timers on (they cost a few clock reads per step).
+    pub fn enable_counters(&mut self) {
+        self.pipeline.counters.enable();
+    }
+}
