@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 use geartwin::app::compare::{self, CompareArgs};
 use geartwin::app::indicators::{self, AnalysisOptions, IndicatorsArgs};
+use geartwin::app::mesh::{self as mesh_cmd, MeshArgs, MeshFormat};
 use geartwin::app::simulate::{self, ModelKind, SimulateArgs};
 use geartwin::app::tvms::{self, Span, TvmsArgs};
 use geartwin::app::update::{self, UpdateArgs};
@@ -117,6 +118,29 @@ enum Command {
         #[command(flatten)]
         analysis: AnalysisOptions,
     },
+    /// Closed triangle meshes of the scene's gears (binary STL and/or OBJ, link frame, metres) and a summary.
+    Mesh {
+        /// The scene file.
+        scene: PathBuf,
+        /// Output folder, one file per gear and format (`GEAR.stl`, `GEAR.obj`).
+        #[arg(long)]
+        out: PathBuf,
+        /// Only this gear (default: every gear).
+        #[arg(long)]
+        gear: Option<String>,
+        /// Files to write.
+        #[arg(long, value_enum, default_value_t = MeshFormat::Both)]
+        format: MeshFormat,
+        /// Segments along each involute flank.
+        #[arg(long, default_value_t = geartwin::gear::MeshOptions::default().flank_segments)]
+        flank_segments: usize,
+        /// Segments along each root fillet.
+        #[arg(long, default_value_t = geartwin::gear::MeshOptions::default().fillet_segments)]
+        fillet_segments: usize,
+        /// Print a JSON summary instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Fit a bearing's coupled support stiffness and damping to a measured FRF; write the updated scene.
     Update {
         /// The scene file.
@@ -212,6 +236,26 @@ fn main() -> ExitCode {
             json,
             plot,
             analysis,
+        }),
+        Command::Mesh {
+            scene,
+            out,
+            gear,
+            format,
+            flank_segments,
+            fillet_segments,
+            json,
+        } => mesh_cmd::run(&MeshArgs {
+            scene,
+            out,
+            gear,
+            format,
+            json,
+            options: geartwin::gear::MeshOptions {
+                flank_segments,
+                fillet_segments,
+                ..Default::default()
+            },
         }),
         Command::Update {
             scene,

@@ -4,6 +4,7 @@
 
 pub mod compare;
 pub mod indicators;
+pub mod mesh;
 pub mod simulate;
 pub mod tvms;
 pub mod update;
