@@ -76,7 +76,7 @@ impl Builder {
 /// `hi` (just above) differ, each as lo's run a → b followed by hi's run back
 /// b → a. A part of lo's section that hi lacks is counter-clockwise (the face
 /// looks up, +axis); a part that hi has and lo lacks is clockwise (looks down).
-fn transition_faces(lo: &[u32], hi: &[u32]) -> Vec<Vec<u32>> {
+fn transition_faces(lo: &[u32], hi: &[u32]) -> Option<Vec<Vec<u32>>> {
     let pos: HashMap<u32, usize> = hi.iter().enumerate().map(|(i, &v)| (v, i)).collect();
     let mut out = Vec::new();
     let (mut i, mut j) = (0, 0);
@@ -86,17 +86,15 @@ fn transition_faces(lo: &[u32], hi: &[u32]) -> Vec<Vec<u32>> {
             j += 1;
             continue;
         }
-        let Some((i2, j2)) = (i + 1..lo.len()).find_map(|k| pos.get(&lo[k]).filter(|&&q| q > j).map(|&q| (k, q)))
-        else {
-            break;
-        };
+        // Both rings end at the same space-centre point, so a common vertex follows.
+        let (i2, j2) = (i + 1..lo.len()).find_map(|k| pos.get(&lo[k]).filter(|&&q| q > j).map(|&q| (k, q)))?;
         let mut poly: Vec<u32> = lo[i..=i2].to_vec();
         poly.extend(hi[j + 1..j2].iter().rev());
         out.push(poly);
         i = i2;
         j = j2;
     }
-    out
+    Some(out)
 }
 
 /// The closed mesh of the planned gear and each triangle's tooth.
@@ -214,7 +212,9 @@ pub(crate) fn assemble(plan: &GearPlan) -> Result<(TriMesh, Vec<Option<u32>>), M
             if below[j][k] == above[j][k] {
                 continue;
             }
-            for poly in transition_faces(&below[j][k], &above[j][k]) {
+            let faces =
+                transition_faces(&below[j][k], &above[j][k]).ok_or_else(|| tri_err(k, j, "change of section"))?;
+            for poly in faces {
                 b.polygon(&poly, false, Some(k as u32))
                     .ok_or_else(|| tri_err(k, j, "change of section"))?;
             }
