@@ -99,6 +99,10 @@ enum Command {
         /// Also record the mesh force (channel `mesh_force`, N).
         #[arg(long)]
         with_mesh_force: bool,
+        /// Contact model: conjugate flank contact only, no tip-corner contact off the
+        /// line of action (the lumped models' assumption, for like-for-like comparison).
+        #[arg(long)]
+        no_corner_contact: bool,
     },
     /// Two recordings side by side: indicators, spectral and TSA distances (+ PNG).
     Compare {
@@ -209,6 +213,7 @@ fn main() -> ExitCode {
             modes,
             with_dte,
             with_mesh_force,
+            no_corner_contact,
         } => simulate::run(&SimulateArgs {
             scene,
             model,
@@ -221,6 +226,7 @@ fn main() -> ExitCode {
             modes,
             with_dte,
             with_mesh_force,
+            corner_contact: !no_corner_contact,
         }),
         Command::Compare {
             a,

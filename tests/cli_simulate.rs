@@ -98,3 +98,61 @@ fn negative_duration_is_refused() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--duration"));
 }
+
+#[test]
+fn contact_model_writes_the_same_recording_as_the_lumped_models() {
+    // Issue 4: `--model contact` gives the same probes and files. 0.05 s after
+    // 0.02 s of settling: 1280 samples at 25.6 kHz, the sheet's channels.
+    let csv = tmp("rig_a_contact.csv");
+    let out = bin()
+        .args([
+            "simulate",
+            "scenes/rig_a.urdf",
+            "--model",
+            "contact",
+            "--duration",
+            "0.05",
+            "--settle",
+            "0.02",
+            "--with-dte",
+            "--out",
+        ])
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("µs/step"), "{text}");
+    let rec = geartwin::record::read(&csv).unwrap();
+    assert_eq!(rec.len(), 1280);
+    let names: Vec<&str> = rec.channels.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["acc_x", "acc_y", "tacho", "dte"]);
+    // With tip-corner contact the mean approach is below the lumped model's
+    // 5.99 µm (extended contact, tests/contact_rig_a.rs) but of its size.
+    let dte = rec.samples("dte").unwrap();
+    let mean = dte.iter().sum::<f64>() / dte.len() as f64;
+    assert!(mean > 4.5e-6 && mean < 5.99e-6, "mean DTE {mean}");
+}
+
+#[test]
+fn contact_model_refuses_a_rig_it_cannot_take_and_says_why() {
+    // seed 003's rig has its bearings on housings: the planar contact model
+    // (lumped6's supports) names the bearing that it cannot take.
+    let out = bin()
+        .args([
+            "simulate",
+            "scenes/seed003_nonuniform.urdf",
+            "--model",
+            "contact",
+            "--duration",
+            "0.01",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("seed003_nonuniform.urdf") && err.contains("bearing"),
+        "{err}"
+    );
+}

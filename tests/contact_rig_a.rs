@@ -5,7 +5,9 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use geartwin::contact::{simulate_contact, ContactModel, ContactOptions, ContactRun, ContactRunOptions};
+use geartwin::contact::{
+    simulate_contact, CandidateSource, ContactModel, ContactOptions, ContactRun, ContactRunOptions,
+};
 use geartwin::lumped::{simulate, static_equilibrium, Lumped6, SimOptions, Simulation, StaticOptions};
 use geartwin::scene::{self, Rig};
 use geartwin::stiffness::{MeshStiffness, TvmsOptions};
@@ -423,4 +425,40 @@ fn a_gear_eccentricity_modulates_the_mesh_at_the_gear_shaft_rate() {
             );
         }
     }
+}
+
+#[test]
+fn rapier_narrow_phase_and_closed_form_pair_selection_give_the_same_run() {
+    // The convex tooth pieces only select which pairs to test; the forces come
+    // from the exact flanks. Whether rapier's manifolds or the closed-form
+    // facing pairs select them, every loaded contact is found: the runs agree
+    // to the last bit (same arithmetic on the same contacts).
+    let rig = scene::load(&rig_a_path()).unwrap();
+    let run = |candidates| {
+        let options = ContactOptions {
+            candidates,
+            ..ContactOptions::default()
+        };
+        let model = ContactModel::from_rig(&rig, "main", options).unwrap();
+        let opts = ContactRunOptions {
+            settle_s: 0.01,
+            motion_rate_hz: 0.0,
+            ..ContactRunOptions::new(0.03, FS)
+        };
+        simulate_contact(&model, &opts, &mut |_| {}).unwrap()
+    };
+    let (a, b) = (run(CandidateSource::Rapier), run(CandidateSource::Kinematic));
+    assert_eq!(
+        a.simulation.channel("dte").unwrap(),
+        b.simulation.channel("dte").unwrap()
+    );
+    assert_eq!(
+        a.simulation.channel("acc_y").unwrap(),
+        b.simulation.channel("acc_y").unwrap()
+    );
+    assert!(
+        a.stats.hook_calls >= a.stats.steps,
+        "the hook filtered {} times",
+        a.stats.hook_calls
+    );
 }

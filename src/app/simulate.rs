@@ -68,6 +68,8 @@ pub struct SimulateArgs {
     pub with_dte: bool,
     /// Add the mesh-force channel (N) even when the scene has no mesh-force probe.
     pub with_mesh_force: bool,
+    /// Contact model only: tip-corner contact off the line of action (default true).
+    pub corner_contact: bool,
 }
 
 /// Runs the command; returns the text to print.
@@ -209,7 +211,11 @@ fn report(sim: &Simulation, rig: &Rig, args: &SimulateArgs, wall: f64, out: &mut
 
 /// `--model contact`: the rapier model with the exact-flank tooth contact.
 fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
-    let model = ContactModel::from_rig(rig, mesh, ContactOptions::default())
+    let options = ContactOptions {
+        corner_contact: args.corner_contact,
+        ..ContactOptions::default()
+    };
+    let model = ContactModel::from_rig(rig, mesh, options)
         .with_context(|| format!("contact model of mesh `{mesh}` in {}", args.scene.display()))?;
     let mut out = String::new();
     if args.modes {
