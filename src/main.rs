@@ -104,6 +104,19 @@ enum Command {
         #[arg(long)]
         no_corner_contact: bool,
     },
+    /// The main job on the shipped rig A: TVMS healthy and cracked, meshes, lumped and
+    /// contact simulations, comparisons, all in one folder with an index.html.
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "out/demo")]
+        out: PathBuf,
+        /// Folder of the shipped scenes (default: ./scenes, else the source tree's).
+        #[arg(long)]
+        scenes: Option<PathBuf>,
+        /// Simulated seconds per model run.
+        #[arg(long, default_value_t = 1.0)]
+        duration: f64,
+    },
     /// Two recordings side by side: indicators, spectral and TSA distances (+ PNG).
     Compare {
         /// First recording (A).
@@ -227,6 +240,11 @@ fn main() -> ExitCode {
             with_dte,
             with_mesh_force,
             corner_contact: !no_corner_contact,
+        }),
+        Command::Demo { out, scenes, duration } => geartwin::app::demo::run(&geartwin::app::demo::DemoArgs {
+            out,
+            scenes: scenes.unwrap_or_else(geartwin::app::demo::default_scenes),
+            duration_s: duration,
         }),
         Command::Compare {
             a,

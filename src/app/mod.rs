@@ -3,6 +3,7 @@
 //! its outputs atomically.
 
 pub mod compare;
+pub mod demo;
 pub mod indicators;
 pub mod mesh;
 pub mod simulate;
