@@ -61,6 +61,10 @@ pub struct MotionTrace {
     pub bodies: Vec<String>,
     /// Frames in time order.
     pub frames: Vec<MotionFrame>,
+    /// Per body: whether its gear mesh must be built with
+    /// `gear::mesh::MeshOptions::clockwise_numbering` for the poses to put each
+    /// tooth where the model has it (empty: all counter-clockwise).
+    pub clockwise_numbering: Vec<bool>,
 }
 
 impl MotionTrace {
@@ -69,6 +73,7 @@ impl MotionTrace {
         MotionTrace {
             bodies,
             frames: Vec::new(),
+            clockwise_numbering: Vec::new(),
         }
     }
 

@@ -462,3 +462,57 @@ fn rapier_narrow_phase_and_closed_form_pair_selection_give_the_same_run() {
         a.stats.hook_calls
     );
 }
+
+#[test]
+fn motion_poses_put_each_loaded_contact_on_its_teeth_in_the_gear_meshes_frames() {
+    // The MotionTrace poses map the frames of `gear::mesh` (pinion numbered
+    // counter-clockwise, gear clockwise, as `clockwise_numbering` says). Taken
+    // back into each mesh frame, a loaded contact point lies in the sector of
+    // its tooth (±π/z about the centre line at ±2πk/z) between root and tip,
+    // on the loaded flank's side.
+    let rig = scene::load(&rig_a_path()).unwrap();
+    let model = ContactModel::from_rig(&rig, "main", ContactOptions::default()).unwrap();
+    let opts = ContactRunOptions {
+        settle_s: 0.005,
+        motion_rate_hz: 5000.0,
+        ..ContactRunOptions::new(0.01, FS)
+    };
+    let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
+    assert_eq!(run.motion.clockwise_numbering, vec![false, true]);
+    let geo = &model.stiffness.geometry;
+    let mut checked = 0;
+    for frame in &run.motion.frames {
+        for c in &frame.contacts {
+            for (body, tooth, g, sign) in [
+                (0, c.pinion_tooth, &geo.pinion, 1.0),
+                (1, c.gear_tooth, &geo.gear, -1.0),
+            ] {
+                let pose = &frame.poses[body];
+                let q = pose.rotation_xyzw;
+                let angle = 2.0 * q[2].atan2(q[3]);
+                let d = [
+                    c.point_m[0] - pose.translation_m[0],
+                    c.point_m[1] - pose.translation_m[1],
+                ];
+                let (s, co) = (-angle).sin_cos();
+                let local = [co * d[0] - s * d[1], s * d[0] + co * d[1]];
+                let r = local[0].hypot(local[1]);
+                let z = g.teeth as f64;
+                let centre = sign * std::f64::consts::TAU * tooth as f64 / z;
+                let off = (local[1].atan2(local[0]) - centre + 3.0 * std::f64::consts::PI)
+                    .rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI;
+                assert!(
+                    off.abs() < std::f64::consts::PI / z,
+                    "body {body} tooth {tooth}: {off} rad off its centre line"
+                );
+                assert!(
+                    r > g.root_radius_m && r < g.tip_radius_m + 1e-5,
+                    "body {body}: contact at radius {r}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 50, "{checked} contacts checked");
+}

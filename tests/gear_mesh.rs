@@ -405,3 +405,38 @@ fn cli_writes_stl_and_obj_that_read_back() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn clockwise_numbering_puts_tooth_k_at_minus_2_pi_k_over_z_with_its_faults() {
+    // A crack on pinion tooth 1: counter-clockwise numbering puts it at +2π/23,
+    // clockwise numbering (a driven gear's, or a pinion turning counter-
+    // clockwise) at −2π/23; the label, the tags and the fault move together.
+    let rig = rig_a_with(r#"<fault gear="pinion" tooth="1"><crack depth="1 mm" angle="45 deg"/></fault>"#);
+    for (clockwise, sign) in [(false, 1.0), (true, -1.0)] {
+        let opts = MeshOptions {
+            clockwise_numbering: clockwise,
+            ..MeshOptions::default()
+        };
+        let m = gear_mesh(&rig, "pinion", &opts).unwrap();
+        assert!(m.mesh.is_closed_manifold());
+        assert_eq!(m.faulty_teeth, vec![1]);
+        let (mut sx, mut sy, mut n) = (0.0, 0.0, 0.0);
+        for (t, tag) in m.mesh.triangles.iter().zip(&m.triangle_tooth) {
+            if *tag == Some(1) {
+                for &i in t {
+                    sx += m.mesh.positions[i as usize][0];
+                    sy += m.mesh.positions[i as usize][1];
+                    n += 1.0;
+                }
+            }
+        }
+        let angle = (sy / n).atan2(sx / n);
+        // The tooth's triangles centre on its centre line within a fraction of
+        // the 15.7° pitch (the slit on one flank shifts the centroid slightly).
+        let expected = sign * std::f64::consts::TAU / 23.0;
+        assert!(
+            (angle - expected).abs() < 0.02,
+            "tooth 1 at {angle} rad, expected {expected}"
+        );
+    }
+}

@@ -156,6 +156,7 @@ pub fn simulate_contact(
         usize::MAX
     };
     let mut motion = MotionTrace::new(vec![model.links.0.clone(), model.links.1.clone()]);
+    motion.clockwise_numbering = vec![false, true];
     let mut probes: Vec<Probes> = Vec::with_capacity(samples);
     let mut mesh: Vec<MeshSample> = Vec::with_capacity(samples);
     let mut forces = PairForces::default();
@@ -264,13 +265,20 @@ fn state_is_finite(s: &PairState) -> bool {
         .all(|v| v.is_finite())
 }
 
-/// The world poses of the links at state `s` (for loggers and renderers). The
-/// gear's pose carries its tooth 0 to polar angle π + β₀ (`MeshFlanks`).
+/// The world poses of the links at state `s` (for loggers and renderers).
+///
+/// The model works in a frame where the pinion drives counter-clockwise and its
+/// teeth are numbered clockwise (`MeshFlanks`); `gear::mesh` builds a tooth's
+/// loaded flank on its clockwise side. The poses are those of the mirror image
+/// about the line of centres — the same rig turning the other way, pinion
+/// clockwise — in which the pinion's mesh has the default counter-clockwise
+/// numbering and the gear's `clockwise_numbering` ([`MotionTrace::clockwise_numbering`]).
 fn motion_frame(model: &ContactModel, time_s: f64, s: &PairState, f: &PairForces) -> MotionFrame {
     let (sn, cs) = model.centre_line_rad.sin_cos();
     let o = model.origin_m;
-    let world = |v: [f64; 2]| [o[0] + cs * v[0] - sn * v[1], o[1] + sn * v[0] + cs * v[1], o[2]];
-    let rot = |v: [f64; 2]| [cs * v[0] - sn * v[1], sn * v[0] + cs * v[1], 0.0];
+    // Mirror (x, y) → (x, −y) in the mesh frame, then into the world.
+    let world = |v: [f64; 2]| [o[0] + cs * v[0] + sn * v[1], o[1] + sn * v[0] - cs * v[1], o[2]];
+    let rot = |v: [f64; 2]| [cs * v[0] + sn * v[1], sn * v[0] - cs * v[1], 0.0];
     let z = [0.0, 0.0, 1.0];
     let gear_zero = model.flanks.gear.centre0_rad;
     MotionFrame {
@@ -279,12 +287,12 @@ fn motion_frame(model: &ContactModel, time_s: f64, s: &PairState, f: &PairForces
             BodyPose::about_axis(
                 world([s.pinion[0], s.pinion[1]]),
                 z,
-                model.centre_line_rad + s.pinion[2],
+                model.centre_line_rad - s.pinion[2],
             ),
             BodyPose::about_axis(
                 world([s.gear[0], s.gear[1]]),
                 z,
-                model.centre_line_rad + s.gear[2] + gear_zero,
+                model.centre_line_rad - s.gear[2] - gear_zero,
             ),
         ],
         contacts: f

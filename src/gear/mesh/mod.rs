@@ -66,6 +66,13 @@ pub struct MeshOptions {
     pub min_crack_depth_m: f64,
     /// Shift the toothing by the scene's eccentricity (default true).
     pub eccentricity: bool,
+    /// Number the teeth clockwise (default false): tooth k's centre line at polar
+    /// angle −2πk/z instead of 2πk/z. Teeth are numbered in the order they pass
+    /// the mesh (rig A sheet), so a driving pinion turning clockwise about +axis
+    /// has them counter-clockwise and its driven gear, turning counter-clockwise,
+    /// clockwise. Only the labels move: tooth k's faults, `triangle_tooth` and
+    /// `faulty_teeth` follow the label.
+    pub clockwise_numbering: bool,
 }
 
 impl Default for MeshOptions {
@@ -80,6 +87,7 @@ impl Default for MeshOptions {
             crack_opening_m: 50e-6,
             min_crack_depth_m: 0.1e-3,
             eccentricity: true,
+            clockwise_numbering: false,
         }
     }
 }
@@ -178,8 +186,13 @@ fn plan_for(rig: &Rig, gear_name: &str, opts: &MeshOptions) -> Result<plan::Gear
 /// The closed mesh of gear `gear_name` of the rig.
 pub fn gear_mesh(rig: &Rig, gear_name: &str, opts: &MeshOptions) -> Result<GearMesh, MeshError> {
     let plan = plan_for(rig, gear_name, opts)?;
-    let (mesh, triangle_tooth) = build::assemble(&plan)?;
-    let faulty_teeth = (0..plan.geo.teeth).filter(|&k| plan.teeth[k as usize].faulty).collect();
+    let (mesh, slots) = build::assemble(&plan)?;
+    let z = plan.geo.teeth;
+    // Geometric slot k (at 2πk/z) carries tooth label(k).
+    let label = |k: u32| if opts.clockwise_numbering { (z - k) % z } else { k };
+    let triangle_tooth = slots.into_iter().map(|t| t.map(label)).collect();
+    let mut faulty_teeth: Vec<u32> = (0..z).filter(|&k| plan.teeth[k as usize].faulty).map(label).collect();
+    faulty_teeth.sort_unstable();
     Ok(GearMesh {
         gear: plan.name,
         link: plan.link,

@@ -187,7 +187,9 @@ impl GearPlan {
         let mut stations = vec![0.0, 1.0];
         stations.extend((1..opts.face_slices).map(|i| i as f64 / opts.face_slices as f64));
         let mut teeth = Vec::with_capacity(z as usize);
-        for k in 0..z {
+        for slot in 0..z {
+            // The faults of the tooth whose label sits in this slot.
+            let k = if opts.clockwise_numbering { (z - slot) % z } else { slot };
             let devs: Vec<ProfileDeviation> = faults
                 .deviations
                 .iter()
