@@ -24,4 +24,9 @@ command -v cargo >/dev/null 2>&1 || { echo "setup: geartwin needs a Rust toolcha
 
 # One target directory outside the clone keeps the build cache between runs.
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/geartwin-target}"
-cargo build --release --quiet
+# `--no-build`: tools/test.sh builds through `cargo test` instead (the test build
+# unifies the dev-dependencies' features, so a plain build first would compile
+# part of the tree twice, rerun's crates among it).
+if [ "${1:-}" != "--no-build" ]; then
+  cargo build --release --quiet
+fi

@@ -3,7 +3,7 @@
 # Slow checks live in benchmarks (cargo bench), not here.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/setup.sh
+tools/setup.sh --no-build
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$HOME/.cache/geartwin-target}"
 cargo fmt --check
 cargo test --release
