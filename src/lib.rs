@@ -8,6 +8,7 @@
 pub mod app;
 pub mod atomic;
 pub mod contact;
+pub mod diagnose;
 pub mod gear;
 pub mod lumped;
 pub mod motion;

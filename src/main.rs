@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use geartwin::app::compare::{self, CompareArgs};
+use geartwin::app::diagnose::{self, DiagnoseArgs};
 use geartwin::app::indicators::{self, AnalysisOptions, IndicatorsArgs};
 use geartwin::app::mesh::{self as mesh_cmd, MeshArgs, MeshFormat};
 use geartwin::app::simulate::{self, ModelKind, SimulateArgs};
@@ -160,6 +161,25 @@ enum Command {
         #[arg(long)]
         log_magnitude: bool,
     },
+    /// Find, model and fit the physics the scene's model lacks, from a recording of the rig.
+    Diagnose {
+        /// The scene file (the nominal model).
+        scene: PathBuf,
+        /// The recording (.csv or .csv.gz with its .json sidecar, rig A format).
+        recording: PathBuf,
+        /// Output folder for report.json, before.csv, after.csv, report.html.
+        #[arg(long, default_value = "diagnosis")]
+        out: PathBuf,
+        /// Model that diagnoses.
+        #[arg(long, value_enum, default_value_t = ModelKind::Lumped6)]
+        model: ModelKind,
+        /// Mesh of the scene (default: the first).
+        #[arg(long)]
+        mesh: Option<String>,
+        /// Keep the nominal mesh stiffness and damping (no calibration).
+        #[arg(long)]
+        no_calibration: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -271,6 +291,21 @@ fn main() -> ExitCode {
             out,
             plot,
             log_magnitude,
+        }),
+        Command::Diagnose {
+            scene,
+            recording,
+            out,
+            model,
+            mesh,
+            no_calibration,
+        } => diagnose::run(&DiagnoseArgs {
+            scene,
+            recording,
+            out,
+            model,
+            mesh,
+            no_calibration,
         }),
     };
     match result {

@@ -3,6 +3,7 @@
 //! its outputs atomically.
 
 pub mod compare;
+pub mod diagnose;
 pub mod indicators;
 pub mod mesh;
 pub mod simulate;

@@ -22,7 +22,7 @@ use super::lumped18::{Lumped18, Lumped18Params, ShaftSupports};
 use super::lumped6::{Lumped6, Lumped6Params};
 use super::lumped8::{Lumped8, Lumped8Params};
 use super::mesh_force::StiffnessSource;
-use super::{GearBody, LumpedError, MeshParams, OperatingPoint, RadialSupport, TorsionalCoupling};
+use super::{GearBody, LumpedError, MeshParams, OperatingPoint, RadialSupport, SpeedSchedule, TorsionalCoupling};
 use crate::scene::{Bearing, BearingStiffness, Mesh, Rig, Support};
 use crate::stiffness::{MeshStiffness, TvmsOptions};
 
@@ -126,6 +126,7 @@ fn mesh_and_drive(
     let operating = OperatingPoint {
         pinion_speed_rad_s: d.speed_rad_per_s,
         pinion_torque_nm: d.torque_n_m,
+        schedule: SpeedSchedule::linear(d.speed_drift_rad_per_s2),
         ..OperatingPoint::from_rpm(0.0, 0.0)
     };
     let expected = d.torque_n_m * ms.geometry.ratio();

@@ -22,6 +22,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::governor::SpeedGovernor;
 use super::mesh_force::{Approach, MeshCoupling, MeshLoad, StiffnessSource};
+use super::unbalance::{MassUnbalance, UnbalancedBody};
 use super::{
     equivalent_mass_kg, GearBody, LumpedError, LumpedModel, MeshParams, OperatingPoint, Probes, RadialSupport,
 };
@@ -86,6 +87,8 @@ pub struct Lumped6 {
     pub gear_torque_nm: f64,
     /// Regulation of the mean rotation (None without).
     pub governor: Option<SpeedGovernor>,
+    /// Mass unbalances of the pinion and the gear (default none; see `unbalance`).
+    pub unbalance: Vec<MassUnbalance>,
     /// 1/m and 1/I of the six coordinates.
     inverse_mass: [f64; 6],
 }
@@ -116,6 +119,7 @@ impl Lumped6 {
             mesh,
             gear_torque_nm,
             governor: None,
+            unbalance: Vec::new(),
             inverse_mass: [0.0; 6],
         };
         model.inverse_mass = model.pair_mass().map(|m| 1.0 / m);
@@ -148,11 +152,18 @@ impl Lumped6 {
         let m = self.mesh.load(angle, mode, &Approach::planar(delta, delta_rate));
         let (sp, sg) = (&self.params.pinion_support, &self.params.gear_support);
         let inv = &self.inverse_mass;
-        acc[0] = (m.friction_n - sp.kx_n_per_m * q[0] - sp.cx_n_s_per_m * v[0]) * inv[0];
-        acc[1] = (-m.normal_n - sp.ky_n_per_m * q[1] - sp.cy_n_s_per_m * v[1]) * inv[1];
+        let mut rotating = [0.0; 4];
+        for u in &self.unbalance {
+            let (fx, fy) = u.force_n(&self.params.operating, rbp / rbg, t);
+            let at = if u.body == UnbalancedBody::Pinion { 0 } else { 2 };
+            rotating[at] += fx;
+            rotating[at + 1] += fy;
+        }
+        acc[0] = (m.friction_n + rotating[0] - sp.kx_n_per_m * q[0] - sp.cx_n_s_per_m * v[0]) * inv[0];
+        acc[1] = (-m.normal_n + rotating[1] - sp.ky_n_per_m * q[1] - sp.cy_n_s_per_m * v[1]) * inv[1];
         acc[2] = (torque_p - rbp * m.normal_n + m.friction_torque_pinion_nm) * inv[2];
-        acc[3] = (-m.friction_n - sg.kx_n_per_m * q[3] - sg.cx_n_s_per_m * v[3]) * inv[3];
-        acc[4] = (m.normal_n - sg.ky_n_per_m * q[4] - sg.cy_n_s_per_m * v[4]) * inv[4];
+        acc[3] = (-m.friction_n + rotating[2] - sg.kx_n_per_m * q[3] - sg.cx_n_s_per_m * v[3]) * inv[3];
+        acc[4] = (m.normal_n + rotating[3] - sg.ky_n_per_m * q[4] - sg.cy_n_s_per_m * v[4]) * inv[4];
         acc[5] = (torque_g - rbg * m.normal_n + m.friction_torque_gear_nm) * inv[5];
         m
     }
@@ -207,10 +218,15 @@ impl Lumped6 {
         r
     }
 
-    /// Pinion angle Ω t + θ_p at (t, y), rad.
+    /// Pinion angle φ(t) + θ_p at (t, y), rad (φ(t) = Ω t without a speed schedule).
     #[inline]
     pub fn pinion_angle_rad(&self, t: f64, y: &[f64]) -> f64 {
-        self.params.operating.pinion_speed_rad_s * t + y[2]
+        self.params.operating.nominal_angle_rad(t) + y[2]
+    }
+
+    /// Follows the nominal angle of `schedule` instead of Ω t (see [`super::SpeedSchedule`]).
+    pub fn set_speed_schedule(&mut self, schedule: super::SpeedSchedule) {
+        self.params.operating.schedule = schedule;
     }
 
     /// Contact mode at (t, y) (see `MeshCoupling::mode_at`).

@@ -12,6 +12,7 @@
 pub mod eigen;
 pub mod from_rig;
 pub mod governor;
+pub mod housing_sensor;
 pub mod lumped12;
 pub mod lumped18;
 pub mod lumped6;
@@ -22,10 +23,12 @@ pub mod params;
 pub mod simulate;
 pub mod spatial;
 pub mod statics;
+pub mod unbalance;
 
 pub use eigen::{modes, Modes};
 pub use from_rig::lumped12_from_rig;
 pub use governor::SpeedGovernor;
+pub use housing_sensor::HousingSensor;
 pub use lumped12::{Lumped12, Lumped12Params, TwoBearings};
 pub use lumped18::{Lumped18, Lumped18Params, ShaftSupports, HOUSING_CHANNELS};
 pub use lumped6::{Lumped6, Lumped6Params};
@@ -33,11 +36,13 @@ pub use lumped8::{Lumped8, Lumped8Params};
 pub use mesh_force::{Approach, MeshCoupling, MeshLoad, StiffnessSource, SwitchTable};
 pub(crate) use params::positive;
 pub use params::{
-    equivalent_mass_kg, rig_a_mesh_spec, GearBody, MeshParams, OperatingPoint, RadialSupport, TorsionalCoupling,
+    equivalent_mass_kg, rig_a_mesh_spec, GearBody, MeshParams, OperatingPoint, RadialSupport, SpeedSchedule,
+    TorsionalCoupling,
 };
 pub use simulate::{simulate, InitialState, IntegratorChoice, SimOptions, Simulation};
 pub use spatial::{SpatialPair, SpatialParams};
 pub use statics::{static_equilibrium, StaticOptions, StaticSolution};
+pub use unbalance::{MassUnbalance, UnbalancedBody};
 
 use nalgebra::{DMatrix, DVector};
 use thiserror::Error;

@@ -142,6 +142,39 @@ pub struct OperatingPoint {
     /// Bandwidth of the speed regulation that holds the mean rotation at Ω t
     /// (motor and brake controllers; see `governor`), Hz (default 10; 0: none).
     pub speed_control_hz: f64,
+    /// Slow variation of the speed about Ω and the angle at t = 0 (default
+    /// none: the pinion turns at Ω from angle 0). The models follow the
+    /// nominal angle φ(t) of [`OperatingPoint::nominal_angle_rad`] instead of Ω t.
+    pub schedule: SpeedSchedule,
+}
+
+/// A prescribed slow speed profile Ω(t) = Ω + c₁ t + c₂ t² + c₃ t³ and the
+/// nominal angle at t = 0, as a drive's speed drifts over a recording
+/// (`geartwin diagnose` fits it to the recording's tacho).
+///
+/// The models' coordinates are deviations from the nominal rotation φ(t) =
+/// φ₀ + Ω t + c₁ t²/2 + c₂ t³/3 + c₃ t⁴/4. The reference acceleration φ̈ adds
+/// the inertial forces −φ̈ R_bp M r (r the rigid mode of `governor`) to the
+/// equations; they lie along M r, which is M-orthogonal to every elastic mode,
+/// so the speed regulation takes them up as a rigid lag of φ̈ R_bp / ω_c²
+/// (0.47 rad/s² for 1 % drift over 4 s: 1e-4 rad at 10 Hz) and the vibration is
+/// unchanged; they are therefore left out.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SpeedSchedule {
+    /// Nominal pinion angle at t = 0, rad (default 0: tooth 0 on the pitch point).
+    pub angle_at_zero_rad: f64,
+    /// c₁, c₂, c₃ of Ω(t) − Ω, in rad/s², rad/s³, rad/s⁴ (default 0).
+    pub drift: [f64; 3],
+}
+
+impl SpeedSchedule {
+    /// A linear drift Ω(t) = Ω + a t (a in rad/s², as a scene's `speed_drift`).
+    pub fn linear(drift_rad_per_s2: f64) -> Self {
+        SpeedSchedule {
+            angle_at_zero_rad: 0.0,
+            drift: [drift_rad_per_s2, 0.0, 0.0],
+        }
+    }
 }
 
 impl OperatingPoint {
@@ -151,7 +184,29 @@ impl OperatingPoint {
             pinion_speed_rad_s: rpm * 2.0 * PI / 60.0,
             pinion_torque_nm: torque_nm,
             speed_control_hz: DEFAULT_SPEED_CONTROL_HZ,
+            schedule: SpeedSchedule::default(),
         }
+    }
+
+    /// Nominal pinion angle φ(t), rad (Ω t without a schedule).
+    #[inline]
+    pub fn nominal_angle_rad(&self, t: f64) -> f64 {
+        let [c1, c2, c3] = self.schedule.drift;
+        self.schedule.angle_at_zero_rad + t * (self.pinion_speed_rad_s + t * (c1 / 2.0 + t * (c2 / 3.0 + t * c3 / 4.0)))
+    }
+
+    /// Nominal pinion speed Ω(t), rad/s.
+    #[inline]
+    pub fn nominal_speed_rad_s(&self, t: f64) -> f64 {
+        let [c1, c2, c3] = self.schedule.drift;
+        self.pinion_speed_rad_s + t * (c1 + t * (c2 + t * c3))
+    }
+
+    /// Nominal angular acceleration Ω̇(t), rad/s².
+    #[inline]
+    pub fn nominal_acceleration_rad_s2(&self, t: f64) -> f64 {
+        let [c1, c2, c3] = self.schedule.drift;
+        c1 + t * (2.0 * c2 + 3.0 * t * c3)
     }
 
     /// Pinion shaft rate, Hz.
@@ -160,7 +215,9 @@ impl OperatingPoint {
     }
 
     pub(crate) fn check(&self) -> Result<(), LumpedError> {
-        if !(self.pinion_speed_rad_s.is_finite() && self.pinion_torque_nm.is_finite()) {
+        let finite_schedule =
+            self.schedule.angle_at_zero_rad.is_finite() && self.schedule.drift.iter().all(|c| c.is_finite());
+        if !(self.pinion_speed_rad_s.is_finite() && self.pinion_torque_nm.is_finite() && finite_schedule) {
             return Err(LumpedError::Invalid("speed and torque must be finite".into()));
         }
         non_negative("speed control bandwidth", self.speed_control_hz)

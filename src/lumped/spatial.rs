@@ -27,6 +27,7 @@ use super::governor::SpeedGovernor;
 use super::lumped12::Lumped12Params;
 use super::lumped18::Lumped18Params;
 use super::mesh_force::{Approach, MeshCoupling, StiffnessSource};
+use super::unbalance::{MassUnbalance, UnbalancedBody};
 use super::{
     equivalent_mass_kg, GearBody, LumpedError, LumpedModel, MeshParams, OperatingPoint, Probes, RadialSupport,
 };
@@ -190,6 +191,8 @@ pub struct SpatialPair {
     pub gear_torque_nm: f64,
     /// Regulation of the mean rotation.
     pub governor: Option<SpeedGovernor>,
+    /// Mass unbalances of the pinion and the gear, at their centres (default none).
+    pub unbalance: Vec<MassUnbalance>,
     layout: Layout,
     operating: OperatingPoint,
     gyroscopic: bool,
@@ -227,6 +230,7 @@ impl SpatialPair {
             mesh,
             gear_torque_nm,
             governor: None,
+            unbalance: Vec::new(),
             layout,
             operating,
             gyroscopic,
@@ -242,10 +246,15 @@ impl SpatialPair {
         self.layout.mass.len()
     }
 
-    /// Pinion angle Ω t + θ_p, rad.
+    /// Follows the nominal angle of `schedule` instead of Ω t (see [`super::SpeedSchedule`]).
+    pub fn set_speed_schedule(&mut self, schedule: super::SpeedSchedule) {
+        self.operating.schedule = schedule;
+    }
+
+    /// Pinion angle φ(t) + θ_p, rad (φ(t) = Ω t without a speed schedule).
     #[inline]
     pub fn pinion_angle_rad(&self, t: f64, y: &[f64]) -> f64 {
-        self.operating.pinion_speed_rad_s * t + y[THP]
+        self.operating.nominal_angle_rad(t) + y[THP]
     }
 
     /// The approach at the mid-plane and its slope across the face.
@@ -287,10 +296,20 @@ impl SpatialPair {
         f[PHIG] += m.normal_moment_nm;
         f[PSIG] -= m.friction_moment_nm;
         f[THG] += -rbg * m.normal_n + m.friction_torque_gear_nm;
+        for u in &self.unbalance {
+            let (fx, fy) = u.force_n(&self.operating, rbp / rbg, t);
+            let (ix, iy) = if u.body == UnbalancedBody::Pinion {
+                (XP, YP)
+            } else {
+                (XG, YG)
+            };
+            f[ix] += fx;
+            f[iy] += fy;
+        }
         f[self.layout.input] += self.operating.pinion_torque_nm;
         f[self.layout.load] += self.gear_torque_nm;
         if self.gyroscopic {
-            let omega = self.operating.pinion_speed_rad_s;
+            let omega = self.operating.nominal_speed_rad_s(t);
             let omega_g = -omega * rbp / rbg;
             for (phi, psi, ip, w) in [
                 (PHIP, PSIP, self.polar_inertia_kg_m2.0, omega),

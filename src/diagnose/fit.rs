@@ -1,0 +1,508 @@
+//! Fitting one candidate effect's parameters to the recording, on the fit
+//! half (A) of its revolutions, by the objective J of [`super::objective`].
+//!
+//! Strategies, by how the effect enters the response:
+//! - **two-phase linear** (eccentricity, unbalance, profile deviation): for small
+//!   amplitudes the response change is linear in (p cos φ, p sin φ) (or in the
+//!   two profile terms), so two runs at a reference size give a basis Δ₁, Δ₂
+//!   and the weighted least squares of R = X_rec − X_model on them gives both
+//!   parameters at once; a third run checks them (and a Gauss–Newton step
+//!   corrects the size when the response is not quite linear);
+//! - **localised tooth fault** (crack, pit, breakage): one run with the fault
+//!   on tooth 0 gives the fault's response Δ₀; a fault on tooth n is the same
+//!   response delayed by 2πn/z (every other tooth being the same), i.e.
+//!   Δ₀(k) e^{−2πikn/z}, so the tooth is the n whose shifted Δ₀ explains R
+//!   best; the size then follows by secant iteration on the log of the
+//!   response scale (response ∝ size^p, p from the last two runs);
+//! - **one-dimensional** (support stiffness, friction): golden-section search
+//!   on the logarithm of the parameter within its bounds;
+//! - **housing filter**: the housing transmissibility H(f) multiplies each
+//!   order line of the model at its frequency k f_shaft; (f, ζ) are fitted on
+//!   the order lines without new runs, then one run checks them.
+
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use rustfft::num_complex::Complex64;
+
+use super::effects::{Effect, Shaft};
+use super::model::ModelSpec;
+use super::objective::{counted, objective, weights};
+use super::sync::{Half, ShaftClock, SyncSpectra};
+use super::DiagnoseError;
+use crate::lumped::HousingSensor;
+
+/// A candidate family to fit (the hypothesis before its parameters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CandidateKind {
+    /// `gear_eccentricity` of a shaft's gear.
+    Eccentricity(Shaft),
+    /// `mass_unbalance` of a shaft.
+    Unbalance(Shaft),
+    /// `tooth_crack` on a shaft's gear.
+    Crack(Shaft),
+    /// `tooth_pitting` on a shaft's gear.
+    Pitting(Shaft),
+    /// `tooth_breakage` on a shaft's gear.
+    Breakage(Shaft),
+    /// `support_stiffness` of a shaft.
+    Support(Shaft),
+    /// `housing_flexibility`.
+    Housing,
+    /// `profile_deviation` of a shaft's gear.
+    Profile(Shaft),
+    /// `tooth_friction`.
+    Friction,
+}
+
+impl CandidateKind {
+    /// The catalogue name.
+    pub fn name(self) -> &'static str {
+        match self {
+            CandidateKind::Eccentricity(_) => "gear_eccentricity",
+            CandidateKind::Unbalance(_) => "mass_unbalance",
+            CandidateKind::Crack(_) => "tooth_crack",
+            CandidateKind::Pitting(_) => "tooth_pitting",
+            CandidateKind::Breakage(_) => "tooth_breakage",
+            CandidateKind::Support(_) => "support_stiffness",
+            CandidateKind::Housing => "housing_flexibility",
+            CandidateKind::Profile(_) => "profile_deviation",
+            CandidateKind::Friction => "tooth_friction",
+        }
+    }
+}
+
+/// A model run and its synchronous picture.
+#[derive(Debug, Clone)]
+pub struct Evaluated {
+    /// Effects switched on over the evaluator's base.
+    pub effects: Vec<Effect>,
+    /// Synchronous picture of the run.
+    pub sync: SyncSpectra,
+    /// J on the whole recording, half A, half B.
+    pub j: [f64; 3],
+}
+
+/// Runs models against the recording.
+pub struct Evaluator<'a> {
+    /// The model the candidates are added to (calibrated nominal + kept effects).
+    pub base: ModelSpec,
+    /// The recording's synchronous picture.
+    pub rec: &'a SyncSpectra,
+    /// The recording's clock (used for the model too: same revolutions).
+    pub clock: &'a ShaftClock,
+    /// The clock of the fit half (A) and the samples it spans.
+    pub fit_clock: &'a ShaftClock,
+    /// Samples of the fit half's runs.
+    pub fit_samples: usize,
+    /// Samples and sample rate of the recording.
+    pub samples: usize,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+}
+
+impl Evaluator<'_> {
+    /// Runs `spec` and scores it.
+    pub fn run_spec(&self, spec: &ModelSpec, effects: Vec<Effect>) -> Result<Evaluated, DiagnoseError> {
+        let sim = spec.simulate(self.samples, self.sample_rate_hz)?;
+        let sync = self.clock.analyse(&sim.channels)?;
+        Ok(self.score(sync, effects))
+    }
+
+    /// Scores a synchronous picture.
+    pub fn score(&self, sync: SyncSpectra, effects: Vec<Effect>) -> Evaluated {
+        let j = [Half::All, Half::A, Half::B].map(|h| objective(self.rec, &sync, h).0);
+        Evaluated { effects, sync, j }
+    }
+
+    /// Runs `spec` over the fit half only: its picture holds that half's
+    /// revolutions in place of half A (and in place of the whole); J is J_A.
+    pub fn fit_run_spec(&self, spec: &ModelSpec, effects: Vec<Effect>) -> Result<Evaluated, DiagnoseError> {
+        let sim = spec.simulate(self.fit_samples, self.sample_rate_hz)?;
+        let mut sync = self.fit_clock.analyse(&sim.channels)?;
+        for ch in &mut sync.sets {
+            for shaft in ch.iter_mut() {
+                shaft[1] = shaft[0].clone();
+            }
+        }
+        let ja = objective(self.rec, &sync, Half::A).0;
+        Ok(Evaluated {
+            effects,
+            sync,
+            j: [f64::NAN, ja, f64::NAN],
+        })
+    }
+
+    /// Runs the base with `effects` over the fit half (see [`Evaluator::fit_run_spec`]);
+    /// an effect the geometry refuses scores +∞.
+    pub fn run(&self, effects: Vec<Effect>) -> Result<Evaluated, DiagnoseError> {
+        self.run_with(effects, true)
+    }
+
+    /// Runs the base with `effects` over the whole recording.
+    pub fn run_full(&self, effects: Vec<Effect>) -> Result<Evaluated, DiagnoseError> {
+        self.run_with(effects, false)
+    }
+
+    fn run_with(&self, effects: Vec<Effect>, fit_half: bool) -> Result<Evaluated, DiagnoseError> {
+        let mut spec = self.base.clone();
+        for e in &effects {
+            e.apply(&mut spec)?;
+        }
+        let r = if fit_half {
+            self.fit_run_spec(&spec, effects.clone())
+        } else {
+            self.run_spec(&spec, effects.clone())
+        };
+        match r {
+            Ok(ev) => Ok(ev),
+            Err(DiagnoseError::Model(_)) => Ok(Evaluated {
+                effects,
+                sync: self.rec.clone(),
+                j: [f64::INFINITY; 3],
+            }),
+            Err(e) => Err(e),
+        }
+    }
+}
+
+/// Flattened order lines of half A: (channel of rec, shaft, order).
+struct Lines {
+    index: Vec<(usize, usize, Shaft, usize)>,
+    weight: Vec<f64>,
+}
+
+impl Lines {
+    fn new(rec: &SyncSpectra, model: &SyncSpectra) -> Lines {
+        let (mut index, mut weight) = (Vec::new(), Vec::new());
+        for (ci, mi) in super::objective::channel_pairs(rec, model) {
+            for shaft in Shaft::BOTH {
+                let r = rec.set(ci, shaft, Half::A);
+                let w = weights(r);
+                for (k, wk) in w.iter().enumerate() {
+                    if counted(shaft, k, rec.teeth) {
+                        index.push((ci, mi, shaft, k));
+                        weight.push(*wk);
+                    }
+                }
+            }
+        }
+        Lines { index, weight }
+    }
+
+    /// Model lines (model channel index) on half A.
+    fn of(&self, s: &SyncSpectra) -> Vec<Complex64> {
+        self.index
+            .iter()
+            .map(|&(_, mi, shaft, k)| s.set(mi, shaft, Half::A).coef.get(k).copied().unwrap_or_default())
+            .collect()
+    }
+
+    /// Recording lines on half A.
+    fn rec(&self, s: &SyncSpectra) -> Vec<Complex64> {
+        self.index
+            .iter()
+            .map(|&(ci, _, shaft, k)| s.set(ci, shaft, Half::A).coef[k])
+            .collect()
+    }
+
+    /// Weighted least squares of `target` on real multiples of `basis`; (coefficients, J reduction).
+    fn solve(&self, target: &[Complex64], basis: &[Vec<Complex64>], mask: Option<Shaft>) -> (Vec<f64>, f64) {
+        let p = basis.len();
+        let mut a = nalgebra::DMatrix::<f64>::zeros(p, p);
+        let mut b = nalgebra::DVector::<f64>::zeros(p);
+        for (i, w) in self.weight.iter().enumerate() {
+            if mask.is_some_and(|s| s != self.index[i].2) {
+                continue;
+            }
+            for r in 0..p {
+                b[r] += w * (basis[r][i].conj() * target[i]).re;
+                for c in 0..p {
+                    a[(r, c)] += w * (basis[r][i].conj() * basis[c][i]).re;
+                }
+            }
+        }
+        match a.clone().cholesky() {
+            Some(ch) => {
+                let x = ch.solve(&b);
+                let gain = x.dot(&b);
+                (x.as_slice().to_vec(), gain)
+            }
+            None => (vec![0.0; p], 0.0),
+        }
+    }
+}
+
+fn diff(a: &[Complex64], b: &[Complex64]) -> Vec<Complex64> {
+    a.iter().zip(b).map(|(x, y)| x - y).collect()
+}
+
+/// Fits candidate `kind` over the evaluator's base (whose run is `base`).
+/// `tooth_hint` seeds nothing but the evidence; the tooth is fitted.
+pub fn fit_candidate(ev: &Evaluator, base: &Evaluated, kind: CandidateKind) -> Result<Evaluated, DiagnoseError> {
+    let lines = Lines::new(ev.rec, &base.sync);
+    let target = diff(&lines.rec(ev.rec), &lines.of(&base.sync));
+    let base_lines = lines.of(&base.sync);
+    let delta = |e: &Evaluated| diff(&lines.of(&e.sync), &base_lines);
+    match kind {
+        CandidateKind::Eccentricity(shaft) => two_phase(ev, &lines, &target, &delta, 10e-6, 200e-6, |size, phase| {
+            Effect::GearEccentricity {
+                shaft,
+                eccentricity_m: size,
+                phase_rad: phase,
+            }
+        }),
+        CandidateKind::Unbalance(shaft) => two_phase(ev, &lines, &target, &delta, 1e-3, 0.5, |size, phase| {
+            Effect::MassUnbalance {
+                shaft,
+                unbalance_kg_m: size,
+                phase_rad: phase,
+            }
+        }),
+        CandidateKind::Profile(shaft) => {
+            let r = 5e-6;
+            let e1 = ev.run(vec![Effect::ProfileDeviation {
+                shaft,
+                slope_m: r,
+                form_m: 0.0,
+            }])?;
+            let e2 = ev.run(vec![Effect::ProfileDeviation {
+                shaft,
+                slope_m: 0.0,
+                form_m: r,
+            }])?;
+            let (x, _) = lines.solve(&target, &[delta(&e1), delta(&e2)], None);
+            let clamp = |v: f64| (v * r).clamp(-50e-6, 50e-6);
+            ev.run(vec![Effect::ProfileDeviation {
+                shaft,
+                slope_m: clamp(x[0]),
+                form_m: clamp(x[1]),
+            }])
+        }
+        CandidateKind::Crack(shaft) => {
+            localised(ev, &lines, &target, &delta, shaft, 1.0e-3, (0.05e-3, 3.0e-3), |t, s| {
+                Effect::ToothCrack {
+                    shaft,
+                    tooth: t,
+                    depth_m: s,
+                }
+            })
+        }
+        CandidateKind::Pitting(shaft) => {
+            localised(ev, &lines, &target, &delta, shaft, 8e-6, (0.2e-6, 40e-6), |t, s| {
+                Effect::ToothPitting {
+                    shaft,
+                    tooth: t,
+                    area_m2: s,
+                }
+            })
+        }
+        CandidateKind::Breakage(shaft) => {
+            localised(ev, &lines, &target, &delta, shaft, 1e-3, (0.05e-3, 4.4e-3), |t, s| {
+                Effect::ToothBreakage {
+                    shaft,
+                    tooth: t,
+                    height_lost_m: s,
+                }
+            })
+        }
+        CandidateKind::Support(shaft) => {
+            let k0 = ev.base.support_stiffness_n_per_m(shaft)?;
+            golden_log(ev, k0 / 10.0, k0 * 10.0, 8, |k| Effect::SupportStiffness {
+                shaft,
+                k_n_per_m: k,
+            })
+        }
+        CandidateKind::Friction => golden_log(ev, 0.005, 0.3, 7, |mu| Effect::ToothFriction { coefficient: mu }),
+        CandidateKind::Housing => housing(ev, base),
+    }
+}
+
+/// Two runs at size `reference` and phases 0, π/2; least squares; a checking run.
+fn two_phase(
+    ev: &Evaluator,
+    lines: &Lines,
+    target: &[Complex64],
+    delta: &dyn Fn(&Evaluated) -> Vec<Complex64>,
+    reference: f64,
+    max: f64,
+    make: impl Fn(f64, f64) -> Effect,
+) -> Result<Evaluated, DiagnoseError> {
+    let e0 = ev.run(vec![make(reference, 0.0)])?;
+    let e90 = ev.run(vec![make(reference, FRAC_PI_2)])?;
+    let (x, _) = lines.solve(target, &[delta(&e0), delta(&e90)], None);
+    let size = (reference * x[0].hypot(x[1])).clamp(1e-3 * reference, max);
+    let phase = x[1].atan2(x[0]);
+    let first = ev.run(vec![make(size, phase)])?;
+    // One Gauss–Newton step on the size: the checked run's response, scaled.
+    let (s, _) = lines.solve(target, &[delta(&first)], None);
+    let scale = s[0];
+    if (scale - 1.0).abs() > 0.03 && scale > 0.0 {
+        let second = ev.run(vec![make((size * scale).clamp(1e-3 * reference, max), phase)])?;
+        if second.j[1] < first.j[1] {
+            return Ok(second);
+        }
+    }
+    Ok(first)
+}
+
+/// Tooth from the shifted tooth-0 response; size by secant on log scale.
+#[allow(clippy::too_many_arguments)]
+fn localised(
+    ev: &Evaluator,
+    lines: &Lines,
+    target: &[Complex64],
+    delta: &dyn Fn(&Evaluated) -> Vec<Complex64>,
+    shaft: Shaft,
+    reference: f64,
+    bounds: (f64, f64),
+    make: impl Fn(u32, f64) -> Effect,
+) -> Result<Evaluated, DiagnoseError> {
+    let z = ev.base.teeth(shaft)?;
+    let e0 = ev.run(vec![make(0, reference)])?;
+    if !e0.j[0].is_finite() {
+        return Ok(e0);
+    }
+    let d0 = delta(&e0);
+    let mut best = (0u32, f64::MIN, 0.0);
+    for n in 0..z {
+        let shifted: Vec<Complex64> = lines
+            .index
+            .iter()
+            .zip(&d0)
+            .map(|(&(_, _, s, k), d)| {
+                if s == shaft {
+                    d * Complex64::from_polar(1.0, -TAU * (k as f64) * n as f64 / z as f64)
+                } else {
+                    *d
+                }
+            })
+            .collect();
+        let (x, gain) = lines.solve(target, &[shifted], Some(shaft));
+        if x[0] > 0.0 && gain > best.1 {
+            best = (n, gain, x[0]);
+        }
+    }
+    let (tooth, _, mut a) = best;
+    if a <= 0.0 {
+        return Ok(e0);
+    }
+    // Secant on ln(size): response scale a(s) ∝ s^p.
+    let (mut s_prev, mut a_prev) = (reference, a);
+    let mut p = 1.0;
+    let mut size = (reference * a.powf(1.0 / p)).clamp(bounds.0, bounds.1);
+    let mut runs: Vec<Evaluated> = Vec::new();
+    for _ in 0..4 {
+        let e = ev.run(vec![make(tooth, size)])?;
+        if !e.j[0].is_finite() {
+            size = 0.5 * (size + s_prev);
+            continue;
+        }
+        let (x, _) = lines.solve(target, &[delta(&e)], Some(shaft));
+        a = x[0];
+        runs.push(e);
+        if (a - 1.0).abs() < 0.03 || a <= 0.0 {
+            break;
+        }
+        if (size / s_prev).ln().abs() > 1e-6 && a_prev > 0.0 {
+            p = ((a_prev / a).ln() / (size / s_prev).ln()).clamp(0.3, 4.0);
+        }
+        let next = (size * a.powf(1.0 / p)).clamp(bounds.0, bounds.1);
+        (s_prev, a_prev) = (size, a);
+        if (next / size - 1.0).abs() < 0.01 {
+            break;
+        }
+        size = next;
+    }
+    Ok(runs.into_iter().min_by(|x, y| x.j[1].total_cmp(&y.j[1])).unwrap_or(e0))
+}
+
+/// Golden-section search of J_A over ln(p) in [lo, hi] with `runs` runs.
+fn golden_log(
+    ev: &Evaluator,
+    lo: f64,
+    hi: f64,
+    runs: usize,
+    make: impl Fn(f64) -> Effect,
+) -> Result<Evaluated, DiagnoseError> {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo.ln(), hi.ln());
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let mut fc = ev.run(vec![make(c.exp())])?;
+    let mut fd = ev.run(vec![make(d.exp())])?;
+    for _ in 2..runs {
+        if fc.j[1] < fd.j[1] {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = ev.run(vec![make(c.exp())])?;
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = ev.run(vec![make(d.exp())])?;
+        }
+    }
+    Ok(if fc.j[1] < fd.j[1] { fc } else { fd })
+}
+
+/// Housing (f, ζ) fitted on the base's order lines, then one checking run.
+fn housing(ev: &Evaluator, base: &Evaluated) -> Result<Evaluated, DiagnoseError> {
+    let nyq = 0.45 * ev.sample_rate_hz;
+    let filtered = |h: &HousingSensor| -> SyncSpectra {
+        let mut s = base.sync.clone();
+        for set in &mut s.sets {
+            for (si, shaft) in set.iter_mut().enumerate() {
+                let f0 = base.sync.shaft_hz[si];
+                for part in shaft.iter_mut() {
+                    for (k, c) in part.coef.iter_mut().enumerate() {
+                        *c *= transfer(h, k as f64 * f0);
+                    }
+                }
+            }
+        }
+        s
+    };
+    let score = |f: f64, z: f64| -> f64 {
+        let h = HousingSensor {
+            frequency_hz: f,
+            damping_ratio: z,
+        };
+        objective(ev.rec, &filtered(&h), Half::A).0
+    };
+    let mut best = (f64::INFINITY, 1000.0, 0.05);
+    let zetas = [0.01, 0.02, 0.035, 0.05, 0.08, 0.12, 0.2, 0.35];
+    for i in 0..=60 {
+        let f = 200.0 * (nyq / 200.0).powf(i as f64 / 60.0);
+        for &z in &zetas {
+            let j = score(f, z);
+            if j < best.0 {
+                best = (j, f, z);
+            }
+        }
+    }
+    // Refine on a finer grid about the best point.
+    let (_, f0, z0) = best;
+    for i in -10..=10 {
+        let f = f0 * 1.006f64.powi(i);
+        for m in -6..=6 {
+            let z = z0 * 1.08f64.powi(m);
+            if f < nyq {
+                let j = score(f, z);
+                if j < best.0 {
+                    best = (j, f, z);
+                }
+            }
+        }
+    }
+    ev.run(vec![Effect::HousingFlexibility {
+        frequency_hz: best.1,
+        damping_ratio: best.2,
+    }])
+}
+
+/// H(i 2π f) of the housing sensor (see `lumped::housing_sensor`).
+fn transfer(h: &HousingSensor, f: f64) -> Complex64 {
+    let r = f / h.frequency_hz;
+    let num = Complex64::new(1.0, 2.0 * h.damping_ratio * r);
+    let den = Complex64::new(1.0 - r * r, 2.0 * h.damping_ratio * r);
+    num / den
+}

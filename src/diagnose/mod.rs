@@ -1,0 +1,376 @@
+//! `geartwin diagnose`: find, model and fit the physics a rig's nominal model
+//! leaves out, from a recording of the rig (issue 5 §2; DESIGN.md's picture:
+//! align ► compare ► locate ► hypothesise ► fit ► select ► report).
+//!
+//! 1. **align** ([`sync`]): the tacho's pulses give the speed profile (a
+//!    quartic angle fitted to them: [`sync::fit_speed_profile`]); the nominal
+//!    model runs at the recording's torque and on that speed profile, from the
+//!    same angle at t = 0, so its samples fall at the recording's times;
+//! 2. **compare**: both are order-tracked on the recording's clock and averaged
+//!    per shaft (TSA); the spread of the single revolutions gives the noise
+//!    floor of every order line;
+//! 3. **locate** ([`locate`]): families of order lines (mesh, shaft orders,
+//!    sidebands) per channel and shaft that exceed noise and model tolerance;
+//! 4. **calibrate** ([`calibrate`]): the mesh stiffness scale and mesh damping
+//!    ratio within stated bounds, kept only if the held-out half improves;
+//! 5. **hypothesise**: the catalogue effects ([`effects`]) whose signatures
+//!    match the located families;
+//! 6. **fit** ([`fit`]): each candidate's parameters on half A of the
+//!    revolutions, candidates in parallel (rayon);
+//! 7. **select**: the candidate that lowers the objective most on the held-out
+//!    half B is kept if that gain exceeds [`KEEP_GAIN`]; then again for a
+//!    second and third effect over the updated model;
+//! 8. **report** ([`report`]).
+
+pub mod calibrate;
+pub mod concealed;
+pub mod effects;
+pub mod fit;
+pub mod locate;
+pub mod model;
+pub mod objective;
+pub mod report;
+pub mod sync;
+
+use rayon::prelude::*;
+use thiserror::Error;
+
+pub use effects::{Effect, Shaft, CATALOGUE};
+use fit::{CandidateKind, Evaluated, Evaluator};
+use locate::{Family, Mismatch};
+pub use model::{ModelChoice, ModelSpec, SimSignals};
+use sync::{fit_speed_profile, ShaftClock, SyncSpectra};
+
+use crate::lumped::SpeedSchedule;
+use crate::record::Recording;
+use crate::scene::Rig;
+
+/// Errors of a diagnosis.
+#[derive(Debug, Error)]
+pub enum DiagnoseError {
+    /// The recording cannot be diagnosed (what is missing or wrong).
+    #[error("recording: {0}")]
+    Input(String),
+    /// The model cannot be built or run.
+    #[error("model: {0}")]
+    Model(String),
+    /// A signal-processing step failed.
+    #[error(transparent)]
+    Signal(#[from] crate::signal::SignalError),
+}
+
+/// Held-out gain of J (half B) that an effect must bring to be kept: 9, i.e.
+/// 3σ of a one-degree-of-freedom chi-square improvement; a fit to noise alone
+/// does not improve data it was not fitted on, so its gain is ≤ 0 on average.
+pub const KEEP_GAIN: f64 = 9.0;
+/// Held-out gain at which a finding's confidence is one half: 25 (5σ).
+pub const CONFIDENCE_HALF_GAIN: f64 = 25.0;
+/// Most effects kept.
+pub const MAX_EFFECTS: usize = 3;
+
+/// Options of [`diagnose`].
+#[derive(Debug, Clone)]
+pub struct DiagnoseOptions {
+    /// The model that diagnoses (default lumped6).
+    pub model: ModelChoice,
+    /// The mesh (default: the rig's first).
+    pub mesh: Option<String>,
+    /// Calibrate stiffness scale and damping first (default true).
+    pub calibrate: bool,
+    /// Upper end of the compared band, Hz (default [`sync::DEFAULT_BAND_HZ`]).
+    pub band_hz: f64,
+}
+
+impl Default for DiagnoseOptions {
+    fn default() -> Self {
+        DiagnoseOptions {
+            model: ModelChoice::Lumped6,
+            mesh: None,
+            calibrate: true,
+            band_hz: sync::DEFAULT_BAND_HZ,
+        }
+    }
+}
+
+/// One kept effect.
+#[derive(Debug, Clone)]
+pub struct Finding {
+    /// The effect with its fitted parameters.
+    pub effect: Effect,
+    /// Confidence 0..1 from the held-out gain g: g / (g + [`CONFIDENCE_HALF_GAIN`]).
+    pub confidence: f64,
+    /// The located mismatches that led to it, in words.
+    pub evidence: String,
+    /// The metric (dB) before and after adding it.
+    pub fit_before_db: f64,
+    /// The metric after.
+    pub fit_after_db: f64,
+    /// Held-out gain of J.
+    pub held_out_gain: f64,
+}
+
+/// One calibrated parameter.
+#[derive(Debug, Clone)]
+pub struct Calibrated {
+    /// Parameter name.
+    pub parameter: String,
+    /// Nominal value.
+    pub nominal: f64,
+    /// Fitted value.
+    pub fitted: f64,
+    /// Bounds searched.
+    pub bounds: [f64; 2],
+}
+
+/// The result of a diagnosis.
+#[derive(Debug, Clone)]
+pub struct Diagnosis {
+    /// Mismatches of the (calibrated) nominal model, strongest first.
+    pub mismatches: Vec<Mismatch>,
+    /// Kept effects, most important first.
+    pub findings: Vec<Finding>,
+    /// Calibration of the nominal model.
+    pub calibration: Vec<Calibrated>,
+    /// Metric of the nominal and of the final model, dB.
+    pub fit_db: [f64; 2],
+    /// The recording's synchronous picture.
+    pub recording: SyncSpectra,
+    /// The nominal model's and the final model's.
+    pub models: [SyncSpectra; 2],
+    /// The nominal and the final model's signals at the recording's times.
+    pub signals: [SimSignals; 2],
+    /// Channel names compared.
+    pub channels: Vec<String>,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+}
+
+impl Diagnosis {
+    /// Whether a finding stands at confidence ≥ 0.5.
+    pub fn missing_physics(&self) -> bool {
+        self.findings.iter().any(|f| f.confidence >= 0.5)
+    }
+}
+
+/// The pinion's pulse times: from the tacho, or from the first mesh line.
+fn pinion_pulses(rec: &Recording, teeth: u32, nominal_hz: f64) -> Result<Vec<f64>, DiagnoseError> {
+    if let Some(t) = rec.tacho(Some("pinion")).or_else(|| rec.tacho(None)) {
+        let ppr = t.meta.pulses_per_rev.unwrap_or(1).max(1) as usize;
+        let all = rec.tacho_pulse_times_s(t);
+        return Ok(all.into_iter().step_by(ppr).collect());
+    }
+    let x = rec
+        .signal_channels()
+        .next()
+        .ok_or_else(|| DiagnoseError::Input("the recording has no signal channel".into()))?;
+    let line = crate::signal::order::MeshLine {
+        teeth: teeth as usize,
+        harmonic: 1,
+        nominal_shaft_hz: nominal_hz,
+        half_band_hz: 0.5 * nominal_hz,
+    };
+    let profile = crate::signal::order::speed_from_mesh_line(&x.samples, rec.sample_rate_hz, &line)?;
+    Ok(profile.pulse_times_s(1))
+}
+
+/// Progress callback: a message per step.
+pub type Progress<'a> = &'a (dyn Fn(&str) + Sync);
+
+/// Diagnoses `rec` against the nominal model of `rig`.
+pub fn diagnose(
+    rig: &Rig,
+    rec: &Recording,
+    opts: &DiagnoseOptions,
+    progress: Progress,
+) -> Result<Diagnosis, DiagnoseError> {
+    let mesh = match &opts.mesh {
+        Some(m) => m.clone(),
+        None => rig
+            .meshes()
+            .first()
+            .map(|m| m.spec.name.clone())
+            .ok_or_else(|| DiagnoseError::Model(format!("{}: the scene has no mesh", rig.source().display())))?,
+    };
+    let mut nominal = ModelSpec::nominal(rig, &mesh, opts.model)?;
+    let teeth = [nominal.teeth(Shaft::Pinion)?, nominal.teeth(Shaft::Gear)?];
+    let fs = rec.sample_rate_hz;
+    let n = rec.len();
+    progress("aligning: tacho, speed profile");
+    let nominal_hz = rec
+        .operating_point
+        .pinion_shaft_hz()
+        .unwrap_or(rig.drive().speed_rad_per_s / std::f64::consts::TAU);
+    let pulses = pinion_pulses(rec, teeth[0], nominal_hz)?;
+    let clock = ShaftClock::new(pulses.clone(), teeth, fs, n)?.with_band(opts.band_hz);
+    let (fit_clock, fit_samples) = clock.fit_half(n)?;
+    let (omega, phi0, drift) = fit_speed_profile(&pulses)?;
+    nominal.rig.drive.speed_rad_per_s = omega;
+    nominal.rig.drive.speed_drift_rad_per_s2 = 0.0;
+    if let Some(t) = rec.operating_point.pinion_torque_nm {
+        let ratio = teeth[1] as f64 / teeth[0] as f64;
+        nominal.rig.drive.torque_n_m = t;
+        nominal.rig.drive.load_torque_n_m = t * ratio;
+    }
+    nominal.schedule = SpeedSchedule {
+        angle_at_zero_rad: phi0,
+        drift,
+    };
+    let model_channels: Vec<String> = rig.channels().iter().map(|s| s.to_string()).collect();
+    let channels: Vec<(String, Vec<f64>)> = rec
+        .signal_channels()
+        .filter(|c| model_channels.contains(&c.name))
+        .map(|c| (c.name.clone(), c.samples.clone()))
+        .collect();
+    if channels.is_empty() {
+        return Err(DiagnoseError::Input(format!(
+            "no channel of the recording is one of the scene's probes ({})",
+            model_channels.join(", ")
+        )));
+    }
+    let rec_sync = clock.analyse(&channels)?;
+    progress("simulating the nominal model");
+    let ev0 = Evaluator {
+        base: nominal.clone(),
+        rec: &rec_sync,
+        clock: &clock,
+        fit_clock: &fit_clock,
+        fit_samples,
+        samples: n,
+        sample_rate_hz: fs,
+    };
+    let nominal_sim = nominal.simulate(n, fs)?;
+    let nominal_eval = ev0.score(clock.analyse(&nominal_sim.channels)?, Vec::new());
+    let (base_spec, calibration) = if opts.calibrate {
+        progress("calibrating mesh stiffness scale and damping");
+        calibrate::calibrate(&ev0, &nominal_eval)?
+    } else {
+        (nominal.clone(), Vec::new())
+    };
+    let mut ev = Evaluator {
+        base: base_spec.clone(),
+        ..ev0
+    };
+    let mut base = if calibration.is_empty() {
+        nominal_eval.clone()
+    } else {
+        ev.run_full(Vec::new())?
+    };
+    let mismatches = locate::locate(&rec_sync, &base.sync);
+    let mut findings: Vec<Finding> = Vec::new();
+    let mut kept: Vec<Effect> = Vec::new();
+    for round in 0..MAX_EFFECTS {
+        let located = locate::locate(&rec_sync, &base.sync);
+        let candidates = hypothesise(&located, &kept, rec);
+        if candidates.is_empty() {
+            break;
+        }
+        progress(&format!(
+            "round {}: fitting {} candidates ({})",
+            round + 1,
+            candidates.len(),
+            candidates.iter().map(|c| c.0.name()).collect::<Vec<_>>().join(", ")
+        ));
+        let fitted: Vec<(CandidateKind, String, Result<Evaluated, DiagnoseError>)> = candidates
+            .into_par_iter()
+            .map(|(kind, evidence)| {
+                // Fitted on half A; then one run over the whole recording to judge it on half B.
+                let r = fit::fit_candidate(&ev, &base, kind).and_then(|e| ev.run_full(e.effects));
+                (kind, evidence, r)
+            })
+            .collect();
+        let mut best: Option<(f64, String, Evaluated)> = None;
+        for (_, evidence, r) in fitted {
+            let e = r?;
+            let gain = base.j[2] - e.j[2];
+            if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| gain > b.0) {
+                best = Some((gain, evidence, e));
+            }
+        }
+        let Some((gain, evidence, e)) = best.filter(|b| b.0 > KEEP_GAIN) else {
+            break;
+        };
+        let Some(effect) = e.effects.last().cloned() else { break };
+        let before = objective::level_error_db(&rec_sync, &[&base.sync, &e.sync]);
+        findings.push(Finding {
+            effect: effect.clone(),
+            confidence: gain / (gain + CONFIDENCE_HALF_GAIN),
+            evidence,
+            fit_before_db: before[0],
+            fit_after_db: before[1],
+            held_out_gain: gain,
+        });
+        effect.apply(&mut ev.base)?;
+        kept.push(effect);
+        base = Evaluated {
+            effects: Vec::new(),
+            ..e
+        };
+    }
+    findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
+    progress("simulating the updated model");
+    let final_sim = ev.base.simulate(n, fs)?;
+    let final_sync = clock.analyse(&final_sim.channels)?;
+    let fit = objective::level_error_db(&rec_sync, &[&nominal_eval.sync, &final_sync]);
+    Ok(Diagnosis {
+        mismatches,
+        findings,
+        calibration,
+        fit_db: [fit[0], fit[1]],
+        recording: rec_sync.clone(),
+        models: [nominal_eval.sync, final_sync],
+        signals: [nominal_sim, final_sim],
+        channels: channels.into_iter().map(|c| c.0).collect(),
+        sample_rate_hz: fs,
+    })
+}
+
+/// The catalogue effects whose signatures match the located families, with the evidence.
+fn hypothesise(located: &[Mismatch], kept: &[Effect], rec: &Recording) -> Vec<(CandidateKind, String)> {
+    let mut out: Vec<(CandidateKind, String)> = Vec::new();
+    let mut add = |k: CandidateKind, why: &[&Mismatch]| {
+        let taken = kept.iter().any(|e| {
+            e.name() == k.name()
+                && match k {
+                    CandidateKind::Housing | CandidateKind::Friction => true,
+                    CandidateKind::Eccentricity(s)
+                    | CandidateKind::Unbalance(s)
+                    | CandidateKind::Crack(s)
+                    | CandidateKind::Pitting(s)
+                    | CandidateKind::Breakage(s)
+                    | CandidateKind::Support(s)
+                    | CandidateKind::Profile(s) => e.shaft() == Some(s),
+                }
+        });
+        if !taken && !why.is_empty() && !out.iter().any(|o| o.0 == k) {
+            let text = why.iter().map(|m| locate::describe(m)).collect::<Vec<_>>().join("; ");
+            out.push((k, text));
+        }
+    };
+    let of = |shaft: Option<Shaft>, families: &[Family]| -> Vec<&Mismatch> {
+        located
+            .iter()
+            .filter(|m| shaft.is_none_or(|s| m.shaft == s) && families.contains(&m.family))
+            .collect()
+    };
+    for s in Shaft::BOTH {
+        let local = of(Some(s), &[Family::Sidebands, Family::ShaftLines]);
+        add(CandidateKind::Eccentricity(s), &local);
+        let side = of(Some(s), &[Family::Sidebands]);
+        add(CandidateKind::Crack(s), &side);
+        add(CandidateKind::Pitting(s), &side);
+        add(CandidateKind::Breakage(s), &side);
+        add(CandidateKind::Unbalance(s), &of(Some(s), &[Family::ShaftLines]));
+    }
+    let mesh = of(None, &[Family::Mesh]);
+    add(CandidateKind::Support(Shaft::Pinion), &mesh);
+    add(CandidateKind::Support(Shaft::Gear), &mesh);
+    add(CandidateKind::Housing, &mesh);
+    add(CandidateKind::Profile(Shaft::Pinion), &mesh);
+    let across: Vec<&Mismatch> = mesh
+        .iter()
+        .copied()
+        .filter(|m| rec.channel(&m.channel).and_then(|c| c.meta.axis.as_deref()) == Some("x"))
+        .collect();
+    add(CandidateKind::Friction, &across);
+    out
+}

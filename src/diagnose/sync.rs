@@ -1,0 +1,313 @@
+//! Alignment and the synchronous comparison: the speed profile from the
+//! tacho, each channel order-tracked on the pinion and on the gear, the
+//! time-synchronous average (TSA) of each shaft as complex order
+//! coefficients, with the variance of each coefficient from the spread of the
+//! single revolutions (the noise floor the average leaves), for the whole
+//! recording and for each of its two halves (fit half A, held-out half B).
+//!
+//! Symbols: S samples per revolution, N revolutions, c_r(k) = (2/S) Σ_j x_rj
+//! e^{−2πi jk/S} the order-k coefficient of revolution r; the TSA coefficient
+//! is X(k) = (1/N) Σ_r c_r(k) and its variance σ²(k) = Σ_r |c_r − X|² / (N (N − 1))
+//! (McFadden 1987, MSSP 1(1): the TSA's noise falls as 1/N in power).
+//!
+//! The gear has no tacho: its angle is z_p/z_g times the pinion's, counted
+//! from the first pinion pulse (gear tooth 0 on the pitch point there, as in
+//! the models' start at angle 0).
+
+use rustfft::num_complex::Complex64;
+use rustfft::FftPlanner;
+
+use super::effects::Shaft;
+use super::DiagnoseError;
+use crate::signal::order::{angular_resample, AngleInterpolation};
+
+/// Samples per pinion revolution of the order tracking (rig A: 853 samples a
+/// revolution at 25.6 kHz; 1024 resamples without loss).
+pub const PINION_SAMPLES_PER_REV: usize = 1024;
+/// Highest frequency compared, as a fraction of the sample rate: 0.45 f_s,
+/// the decimation filter's pass band edge.
+pub const ORDER_BAND_FRACTION: f64 = 0.45;
+/// Default upper end of the compared band, Hz: below the first modes that a
+/// planar lumped model of rig A lacks (the spatial models' housing and tilting
+/// modes start at 7.7 kHz; lumped18 on rig A's supports), so that the nominal
+/// model is only judged where its physics can hold.
+pub const DEFAULT_BAND_HZ: f64 = 6000.0;
+
+/// Which part of the recording.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Half {
+    /// Every whole revolution.
+    All,
+    /// The first half of the revolutions (fitting).
+    A,
+    /// The second half (judging).
+    B,
+}
+
+/// One channel's TSA on one shaft over one part.
+#[derive(Debug, Clone)]
+pub struct OrderSet {
+    /// X(k), k = 0..=K (index = order).
+    pub coef: Vec<Complex64>,
+    /// σ²(k) of X(k).
+    pub var: Vec<f64>,
+    /// Revolutions averaged.
+    pub revolutions: usize,
+    /// The averaged revolution in angle (S samples).
+    pub average: Vec<f64>,
+}
+
+/// The synchronous picture of one signal set: per channel, shaft and part.
+#[derive(Debug, Clone)]
+pub struct SyncSpectra {
+    /// Channel names, in order.
+    pub channels: Vec<String>,
+    /// [channel][shaft 0 pinion, 1 gear][part 0 all, 1 A, 2 B].
+    pub sets: Vec<[[OrderSet; 3]; 2]>,
+    /// Mean shaft rates (pinion, gear), Hz.
+    pub shaft_hz: [f64; 2],
+    /// Teeth (pinion, gear).
+    pub teeth: [u32; 2],
+}
+
+impl SyncSpectra {
+    /// The set of `channel` (index), `shaft`, `half`.
+    pub fn set(&self, channel: usize, shaft: Shaft, half: Half) -> &OrderSet {
+        let s = match shaft {
+            Shaft::Pinion => 0,
+            Shaft::Gear => 1,
+        };
+        let h = match half {
+            Half::All => 0,
+            Half::A => 1,
+            Half::B => 2,
+        };
+        &self.sets[channel][s][h]
+    }
+}
+
+/// The angle reference of a recording: pulse times of both shafts.
+#[derive(Debug, Clone)]
+pub struct ShaftClock {
+    /// Pinion pulse times, s.
+    pub pinion_pulses_s: Vec<f64>,
+    /// Virtual gear pulse times, s (one per gear revolution).
+    pub gear_pulses_s: Vec<f64>,
+    /// Teeth (pinion, gear).
+    pub teeth: [u32; 2],
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+    /// Upper end of the compared band, Hz.
+    pub band_hz: f64,
+    /// Revolutions analysed per shaft (None: all whole ones).
+    pub limit: Option<[usize; 2]>,
+}
+
+impl ShaftClock {
+    /// From the pinion's once-per-revolution pulse times.
+    pub fn new(
+        pinion_pulses_s: Vec<f64>,
+        teeth: [u32; 2],
+        sample_rate_hz: f64,
+        samples: usize,
+    ) -> Result<Self, DiagnoseError> {
+        if pinion_pulses_s.len() < 6 {
+            return Err(DiagnoseError::Input(format!(
+                "the tacho has {} pulses: at least 6 pinion revolutions are needed",
+                pinion_pulses_s.len()
+            )));
+        }
+        // Times of the pinion angles on a fine grid, then the gear's whole revolutions on it.
+        let ramp: Vec<f64> = (0..samples).map(|k| k as f64 / sample_rate_hz).collect();
+        let grid = angular_resample(
+            &ramp,
+            sample_rate_hz,
+            &pinion_pulses_s,
+            1,
+            PINION_SAMPLES_PER_REV,
+            AngleInterpolation::MonotoneCubic,
+        )?;
+        let ratio = teeth[1] as f64 / teeth[0] as f64;
+        let mut gear = Vec::new();
+        for m in 0.. {
+            let u = m as f64 * ratio * PINION_SAMPLES_PER_REV as f64;
+            let i = u.floor() as usize;
+            if i + 1 >= grid.time_s.len() {
+                break;
+            }
+            let f = u - i as f64;
+            gear.push(grid.time_s[i] * (1.0 - f) + grid.time_s[i + 1] * f);
+        }
+        if gear.len() < 5 {
+            return Err(DiagnoseError::Input(format!(
+                "the recording covers {} gear revolutions: at least 4 are needed",
+                gear.len().saturating_sub(1)
+            )));
+        }
+        Ok(ShaftClock {
+            pinion_pulses_s,
+            gear_pulses_s: gear,
+            teeth,
+            sample_rate_hz,
+            band_hz: ORDER_BAND_FRACTION * sample_rate_hz,
+            limit: None,
+        })
+    }
+
+    /// The same clock comparing only up to `band_hz` (at most 0.45 f_s).
+    pub fn with_band(mut self, band_hz: f64) -> Self {
+        self.band_hz = band_hz.min(ORDER_BAND_FRACTION * self.sample_rate_hz);
+        self
+    }
+
+    /// Revolutions of the fit half (A) of each shaft: the first half of each shaft's whole revolutions.
+    pub fn half_revolutions(&self) -> [usize; 2] {
+        [(self.pinion_pulses_s.len() - 1) / 2, (self.gear_pulses_s.len() - 1) / 2]
+    }
+
+    /// The clock of the fit half: the pinion pulses up to the end of both shafts'
+    /// half-A revolutions, the samples that span them, and those revolution counts.
+    pub fn fit_half(&self, samples: usize) -> Result<(Self, usize), DiagnoseError> {
+        let [rp, rg] = self.half_revolutions();
+        let end = self.pinion_pulses_s[rp].max(self.gear_pulses_s[rg]);
+        let keep = (self.pinion_pulses_s.iter().take_while(|t| **t <= end).count() + 1).min(self.pinion_pulses_s.len());
+        let pulses = self.pinion_pulses_s[..keep].to_vec();
+        // Samples a little past the last pulse keep the cubic interpolation inside the signal.
+        let n = (((pulses[keep - 1] * self.sample_rate_hz).ceil() as usize) + 4).min(samples);
+        let mut c = ShaftClock::new(pulses, self.teeth, self.sample_rate_hz, n)?.with_band(self.band_hz);
+        c.limit = Some([rp, rg]);
+        Ok((c, n))
+    }
+
+    /// Mean shaft rates (pinion, gear), Hz.
+    pub fn shaft_hz(&self) -> [f64; 2] {
+        let p = &self.pinion_pulses_s;
+        let fp = (p.len() - 1) as f64 / (p[p.len() - 1] - p[0]);
+        [fp, fp * self.teeth[0] as f64 / self.teeth[1] as f64]
+    }
+
+    /// Samples per gear revolution: the gear's teeth ratio times the pinion's, to a power of 2 above.
+    fn gear_samples_per_rev(&self) -> usize {
+        let s = PINION_SAMPLES_PER_REV as f64 * self.teeth[1] as f64 / self.teeth[0] as f64;
+        (s.ceil() as usize).next_power_of_two()
+    }
+
+    /// The synchronous picture of `channels` (name, samples).
+    pub fn analyse(&self, channels: &[(String, Vec<f64>)]) -> Result<SyncSpectra, DiagnoseError> {
+        let hz = self.shaft_hz();
+        let mut sets = Vec::new();
+        for (_, x) in channels {
+            let mut per_shaft = Vec::new();
+            for (s, (pulses, spr)) in [
+                (&self.pinion_pulses_s, PINION_SAMPLES_PER_REV),
+                (&self.gear_pulses_s, self.gear_samples_per_rev()),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let top = ((self.band_hz / hz[s]).floor() as usize).min(spr / 2 - 1);
+                let ang = angular_resample(
+                    x,
+                    self.sample_rate_hz,
+                    pulses,
+                    1,
+                    spr,
+                    AngleInterpolation::MonotoneCubic,
+                )?;
+                let mut a = ang.samples;
+                if let Some(l) = self.limit {
+                    a.truncate(l[s] * spr);
+                }
+                per_shaft.push(order_sets(&a, spr, top));
+            }
+            let [p, g]: [[OrderSet; 3]; 2] = per_shaft
+                .try_into()
+                .map_err(|_| DiagnoseError::Input("internal: two shafts expected".into()))?;
+            sets.push([p, g]);
+        }
+        Ok(SyncSpectra {
+            channels: channels.iter().map(|(n, _)| n.clone()).collect(),
+            sets,
+            shaft_hz: hz,
+            teeth: self.teeth,
+        })
+    }
+}
+
+/// The order sets (all, A, B) of an angle-domain signal.
+fn order_sets(samples: &[f64], spr: usize, top: usize) -> [OrderSet; 3] {
+    let fft = FftPlanner::<f64>::new().plan_fft_forward(spr);
+    let scale = 2.0 / spr as f64;
+    let revs: Vec<Vec<Complex64>> = samples
+        .chunks_exact(spr)
+        .map(|rev| {
+            let mut buf: Vec<Complex64> = rev.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+            fft.process(&mut buf);
+            buf.iter().take(top + 1).map(|c| c * scale).collect()
+        })
+        .collect();
+    let n = revs.len();
+    let half = n / 2;
+    let set = |range: std::ops::Range<usize>| -> OrderSet {
+        let count = range.len().max(1);
+        let mut coef = vec![Complex64::new(0.0, 0.0); top + 1];
+        for r in range.clone() {
+            for (c, v) in coef.iter_mut().zip(&revs[r]) {
+                *c += v;
+            }
+        }
+        coef.iter_mut().for_each(|c| *c /= count as f64);
+        let mut var = vec![0.0; top + 1];
+        if count > 1 {
+            for r in range.clone() {
+                for (k, v) in var.iter_mut().enumerate() {
+                    *v += (revs[r][k] - coef[k]).norm_sqr();
+                }
+            }
+            var.iter_mut().for_each(|v| *v /= (count * (count - 1)) as f64);
+        }
+        let mut average = vec![0.0; spr];
+        for r in range {
+            for (a, v) in average.iter_mut().zip(&samples[r * spr..(r + 1) * spr]) {
+                *a += v / count as f64;
+            }
+        }
+        OrderSet {
+            coef,
+            var,
+            revolutions: count,
+            average,
+        }
+    };
+    [set(0..n), set(0..half), set(half..n)]
+}
+
+/// Fits the nominal angle φ(t) = φ₀ + Ω t + c₁ t²/2 + c₂ t³/3 + c₃ t⁴/4 to the
+/// pulses (angle 2πk at pulse k) by least squares; returns (Ω, φ₀, [c₁, c₂, c₃]).
+pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 3]), DiagnoseError> {
+    let n = pulses_s.len();
+    if n < 6 {
+        return Err(DiagnoseError::Input(format!("{n} tacho pulses: at least 6 are needed")));
+    }
+    // Scaled time u = t / T keeps the normal equations well conditioned.
+    let tmax = pulses_s[n - 1].max(1e-9);
+    let mut a = nalgebra::DMatrix::<f64>::zeros(n, 5);
+    let mut b = nalgebra::DVector::<f64>::zeros(n);
+    for (k, &t) in pulses_s.iter().enumerate() {
+        let u = t / tmax;
+        for j in 0..5 {
+            a[(k, j)] = u.powi(j as i32);
+        }
+        b[k] = std::f64::consts::TAU * k as f64;
+    }
+    let p = a
+        .svd(true, true)
+        .solve(&b, 1e-12)
+        .map_err(|e| DiagnoseError::Input(format!("speed profile fit: {e}")))?;
+    // φ = p0 + p1 u + p2 u² + p3 u³ + p4 u⁴ with u = t/T.
+    let omega = p[1] / tmax;
+    let c1 = 2.0 * p[2] / tmax.powi(2);
+    let c2 = 3.0 * p[3] / tmax.powi(3);
+    let c3 = 4.0 * p[4] / tmax.powi(4);
+    Ok((omega, p[0], [c1, c2, c3]))
+}
