@@ -68,11 +68,11 @@ pub fn run(args: &DiagnoseArgs) -> Result<String> {
     };
     let _ = writeln!(
         out,
-        "{verdict}: {} finding(s); fit ({}) {:.2} dB -> {:.2} dB; {:.1} s",
+        "{verdict}: {} finding(s); fit ({}) {:.3} -> {:.3}; {:.1} s",
         d.findings.len(),
         report::METRIC,
-        d.fit_db[0],
-        d.fit_db[1],
+        d.fit[0],
+        d.fit[1],
         started.elapsed().as_secs_f64()
     );
     for f in &d.findings {
@@ -81,7 +81,7 @@ pub fn run(args: &DiagnoseArgs) -> Result<String> {
     for c in &d.calibration {
         let _ = writeln!(
             out,
-            "  calibration {}: {:.4} -> {:.4}",
+            "  calibration {}: {:.4e} -> {:.4e}",
             c.parameter, c.nominal, c.fitted
         );
     }

@@ -12,8 +12,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
 use crate::lumped::{
-    lumped12_from_rig, modes, simulate, Lumped18, Lumped6, Lumped8, LumpedModel, SimOptions, Simulation,
-    HOUSING_CHANNELS,
+    housing_channel_prefix, lumped12_from_rig, modes, simulate, Lumped18, Lumped6, Lumped8, LumpedModel, SimOptions,
+    Simulation, HOUSING_CHANNELS,
 };
 use crate::plot::{stacked_panels, Panel, Series};
 use crate::record::{ChannelMeta, OperatingPoint, Recording};
@@ -402,27 +402,6 @@ fn to_recording(sim: &Simulation, rig: &Rig, args: &SimulateArgs) -> Result<Reco
         rec.push_channel("mesh_force", meta("model", "force", "N"), take("mesh_force")?)?;
     }
     Ok(rec)
-}
-
-/// The lumped18 channel prefix (`pinion_housing_1`, …) of the housing whose link
-/// is `link`: housings are numbered by the axial order of their bearings on the
-/// gear's link, as `Lumped18::from_rig` orders them.
-fn housing_channel_prefix(rig: &Rig, link: &str, pinion_link: &str, gear_link: &str) -> Option<String> {
-    let housing = rig.housings().iter().find(|h| h.link == link)?;
-    for (shaft, name) in [(pinion_link, "pinion"), (gear_link, "gear")] {
-        let mut zs: Vec<(f64, bool)> = rig
-            .bearings_on(shaft)
-            .map(|b| {
-                let on = matches!(&b.support, crate::scene::Support::Housing(h) if *h == housing.name);
-                (b.position_m.z, on)
-            })
-            .collect();
-        zs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some(k) = zs.iter().position(|(_, on)| *on) {
-            return Some(format!("{name}_housing_{}", k + 1));
-        }
-    }
-    None
 }
 
 fn plot(path: &std::path::Path, rec: &Recording) -> Result<()> {

@@ -1,5 +1,14 @@
 //! Calibration of what the nominal model itself holds uncertain, before any
-//! hypothesis: the scale of the analytic TVMS (potential-energy method; ISO
+//! hypothesis. First the acquisition delay τ of the accelerometers behind the
+//! tacho (a tacho edge detector and a converter's anti-aliasing filter put tens
+//! of µs between them on a real rig; the sample-quantised tacho of a recording
+//! alone puts up to one sample): a pure delay turns order line k by e^{−iωτ},
+//! which no catalogue effect does; bounds ± half a mesh period
+//! ([`delay_bound_s`]), beyond which a delay is no longer told from a shift of
+//! the teeth. It is fitted on half A's lines directly (no model runs) and
+//! always kept: a model without it compares the phase of the mesh harmonics
+//! wrongly by up to 50° at 5.5 kHz, which is a mismatch of the measurement,
+//! not of the rig. Then the scale of the analytic TVMS (potential-energy method; ISO
 //! 6336-1's spread between methods is ~±15 %) and the mesh damping ratio
 //! (rig A's 0.07 is a convention, measured values run 0.03–0.17: Kasuba &
 //! Evans 1981). Bounds: stiffness scale [`SCALE_BOUNDS`], damping ratio
@@ -14,7 +23,48 @@ use rayon::prelude::*;
 
 use super::fit::{Evaluated, Evaluator};
 use super::model::ModelSpec;
+use super::objective::delayed_objective;
+use super::sync::{Half, SyncSpectra};
 use super::{Calibrated, DiagnoseError, KEEP_GAIN};
+
+/// Bound of |τ|, s: half a mesh period of the pinion's first mesh order.
+pub fn delay_bound_s(ev: &Evaluator) -> f64 {
+    let hz = ev.clock.shaft_hz()[0] * ev.clock.teeth[0] as f64;
+    0.5 / hz.max(1e-9)
+}
+
+/// The delay τ in [−bound, bound] minimising J_A of `model` (a run without
+/// delay) against `rec`: a grid of 1/20 sample, then a golden section.
+pub fn fit_delay(rec: &SyncSpectra, model: &SyncSpectra, sample_rate_hz: f64, bound: f64) -> f64 {
+    let j = |tau: f64| delayed_objective(rec, model, Half::A, tau).0;
+    let step = 0.05 / sample_rate_hz;
+    let count = (bound / step).ceil() as i64;
+    let mut best = (0.0, j(0.0));
+    for i in -count..=count {
+        let tau = (i as f64 * step).clamp(-bound, bound);
+        let v = j(tau);
+        if v < best.1 {
+            best = (tau, v);
+        }
+    }
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = ((best.0 - step).max(-bound), (best.0 + step).min(bound));
+    for _ in 0..30 {
+        let c = b - g * (b - a);
+        let d = a + g * (b - a);
+        if j(c) < j(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    let tau = 0.5 * (a + b);
+    if j(tau) < best.1 {
+        tau
+    } else {
+        best.0
+    }
+}
 
 /// Bounds of the mesh stiffness scale.
 pub const SCALE_BOUNDS: [f64; 2] = [0.85, 1.15];
@@ -28,8 +78,34 @@ fn spec_at(base: &ModelSpec, scale: f64, zeta: f64) -> ModelSpec {
     s
 }
 
-/// The calibrated model and what was calibrated (empty when nothing was kept).
-pub fn calibrate(ev: &Evaluator, nominal: &Evaluated) -> Result<(ModelSpec, Vec<Calibrated>), DiagnoseError> {
+/// The calibrated model and what was calibrated, with the nominal model's
+/// run at the fitted delay (the base every later gain is measured from).
+pub fn calibrate(
+    ev: &Evaluator,
+    nominal: &Evaluated,
+) -> Result<(ModelSpec, Vec<Calibrated>, Evaluated), DiagnoseError> {
+    let bound = delay_bound_s(ev);
+    let tau = fit_delay(ev.rec, &nominal.sync, ev.sample_rate_hz, bound);
+    let mut delayed = ev.base.clone();
+    delayed.delay_s = tau;
+    let delay = Calibrated {
+        parameter: "acquisition_delay_s".into(),
+        nominal: 0.0,
+        fitted: tau,
+        bounds: [-bound, bound],
+    };
+    let ev = Evaluator { base: delayed, ..*ev };
+    let nominal = ev.run_spec(&ev.base, Vec::new())?;
+    let (spec, mut rest, run) = stiffness_and_damping(&ev, &nominal)?;
+    rest.insert(0, delay);
+    Ok((spec, rest, run))
+}
+
+/// Mesh stiffness scale and damping ratio about `ev.base` (whose run is `nominal`).
+fn stiffness_and_damping(
+    ev: &Evaluator,
+    nominal: &Evaluated,
+) -> Result<(ModelSpec, Vec<Calibrated>, Evaluated), DiagnoseError> {
     let zeta0 = ev.base.mesh_damping_ratio();
     let scales: [f64; 3] = [0.92, 1.0, 1.08];
     let zetas = [0.7 * zeta0, zeta0, 1.4 * zeta0];
@@ -78,11 +154,11 @@ pub fn calibrate(ev: &Evaluator, nominal: &Evaluated) -> Result<(ModelSpec, Vec<
     }
     let (s, z, _) = best;
     if (s - 1.0).abs() < 1e-12 && (z - zeta0).abs() < 1e-12 {
-        return Ok((ev.base.clone(), Vec::new()));
+        return Ok((ev.base.clone(), Vec::new(), nominal.clone()));
     }
     let e = ev.run_spec(&spec_at(&ev.base, s, z), Vec::new())?;
     if nominal.j[2] - e.j[2] <= KEEP_GAIN {
-        return Ok((ev.base.clone(), Vec::new()));
+        return Ok((ev.base.clone(), Vec::new(), nominal.clone()));
     }
     Ok((
         spec_at(&ev.base, s, z),
@@ -100,5 +176,45 @@ pub fn calibrate(ev: &Evaluator, nominal: &Evaluated) -> Result<(ModelSpec, Vec<
                 bounds: [DAMPING_BOUNDS[0] * zeta0, DAMPING_BOUNDS[1] * zeta0],
             },
         ],
+        e,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnose::model::delayed;
+    use crate::diagnose::sync::ShaftClock;
+
+    /// Delay recovered to 1/50 sample: the golden section ends well inside
+    /// that, and a 0.02-sample error turns the 8th mesh harmonic by < 2°.
+    const DELAY_TOLERANCE_SAMPLES: f64 = 0.02;
+
+    #[test]
+    fn fit_delay_recovers_a_known_acquisition_delay() {
+        let (fs, f, teeth) = (25_600.0, 30.0, [23u32, 84]);
+        let n = (fs * 2.0) as usize;
+        let pulses: Vec<f64> = (0..60).map(|k| k as f64 / f).collect();
+        let clock = ShaftClock::new(pulses, teeth, fs, n).unwrap().with_band(6000.0);
+        // Mesh harmonics and a sideband comb, as a gear signal has.
+        let signal = |t: f64| -> f64 {
+            (1..=8)
+                .map(|h| {
+                    let w = std::f64::consts::TAU * f * (23 * h) as f64;
+                    (100.0 / h as f64) * (w * t + 0.3 * h as f64).cos()
+                        + 2.0 * ((w + std::f64::consts::TAU * f) * t).sin()
+                })
+                .sum()
+        };
+        let x: Vec<f64> = (0..n).map(|i| signal(i as f64 / fs)).collect();
+        let d = 0.63;
+        let model = clock.analyse(&[("acc_y".into(), x.clone())]).unwrap();
+        let rec = clock.analyse(&[("acc_y".into(), delayed(&x, d))]).unwrap();
+        let tau = fit_delay(&rec, &model, fs, 0.5 / (23.0 * f));
+        assert!(
+            (tau * fs - d).abs() < DELAY_TOLERANCE_SAMPLES,
+            "delay {} samples, expected {d}",
+            tau * fs
+        );
+    }
 }

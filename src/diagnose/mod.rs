@@ -65,6 +65,11 @@ pub enum DiagnoseError {
 pub const KEEP_GAIN: f64 = 9.0;
 /// Held-out gain at which a finding's confidence is one half: 25 (5σ).
 pub const CONFIDENCE_HALF_GAIN: f64 = 25.0;
+/// RMS distance (samples) of the tacho pulses from the fitted smooth speed
+/// profile below which the profile's pulse times are the clock: 1 sample, three
+/// times the 0.29-sample RMS of sample quantisation, and well below the speed
+/// wander a real drive shows within a second (tens of samples).
+pub const SMOOTH_CLOCK_SAMPLES: f64 = 1.0;
 /// Most effects kept.
 pub const MAX_EFFECTS: usize = 3;
 
@@ -101,11 +106,27 @@ pub struct Finding {
     pub confidence: f64,
     /// The located mismatches that led to it, in words.
     pub evidence: String,
-    /// The metric (dB) before and after adding it.
-    pub fit_before_db: f64,
-    /// The metric after.
-    pub fit_after_db: f64,
+    /// The fit metric ([`objective::fit_metric`]) of the model before adding it.
+    pub fit_before: f64,
+    /// The fit metric after.
+    pub fit_after: f64,
     /// Held-out gain of J.
+    pub held_out_gain: f64,
+}
+
+/// One fitted candidate, kept or not: the record that shows how far noise and
+/// model error move the gains of candidates that are not in the recording.
+#[derive(Debug, Clone)]
+pub struct CandidateScore {
+    /// Round (1-based).
+    pub round: usize,
+    /// Catalogue name.
+    pub kind: &'static str,
+    /// The fitted effect (None when the fit gave nothing to switch on).
+    pub effect: Option<Effect>,
+    /// Fall of J on the fit half A.
+    pub fit_gain: f64,
+    /// Fall of J on the held-out half B.
     pub held_out_gain: f64,
 }
 
@@ -131,13 +152,17 @@ pub struct Diagnosis {
     pub findings: Vec<Finding>,
     /// Calibration of the nominal model.
     pub calibration: Vec<Calibrated>,
-    /// Metric of the nominal and of the final model, dB.
-    pub fit_db: [f64; 2],
+    /// Every candidate fitted, in every round, with its gains.
+    pub candidates: Vec<CandidateScore>,
+    /// Fit metric ([`objective::fit_metric`]) of the calibrated nominal and of the final model.
+    pub fit: [f64; 2],
+    /// Fit metric of the nominal model before calibration.
+    pub fit_uncalibrated: f64,
     /// The recording's synchronous picture.
     pub recording: SyncSpectra,
-    /// The nominal model's and the final model's.
+    /// The calibrated nominal model's and the final model's.
     pub models: [SyncSpectra; 2],
-    /// The nominal and the final model's signals at the recording's times.
+    /// The calibrated nominal and the final model's signals at the recording's times.
     pub signals: [SimSignals; 2],
     /// Channel names compared.
     pub channels: Vec<String>,
@@ -176,13 +201,47 @@ fn pinion_pulses(rec: &Recording, teeth: u32, nominal_hz: f64) -> Result<Vec<f64
 /// Progress callback: a message per step.
 pub type Progress<'a> = &'a (dyn Fn(&str) + Sync);
 
-/// Diagnoses `rec` against the nominal model of `rig`.
-pub fn diagnose(
-    rig: &Rig,
-    rec: &Recording,
-    opts: &DiagnoseOptions,
-    progress: Progress,
-) -> Result<Diagnosis, DiagnoseError> {
+/// A recording aligned with the nominal model: the model on the recording's
+/// operating point and speed profile, the shaft clocks (whole recording and
+/// fit half) and the recording's synchronous picture.
+#[derive(Debug, Clone)]
+pub struct Aligned {
+    /// The nominal model at the recording's torque and speed profile.
+    pub nominal: ModelSpec,
+    /// The recording's shaft clock.
+    pub clock: ShaftClock,
+    /// The clock of the fit half (A).
+    pub fit_clock: ShaftClock,
+    /// Samples the fit half's runs span.
+    pub fit_samples: usize,
+    /// The recording's synchronous picture (the channels the scene's probes give).
+    pub rec_sync: SyncSpectra,
+    /// The compared channels (name, samples).
+    pub channels: Vec<(String, Vec<f64>)>,
+    /// Samples of the recording.
+    pub samples: usize,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+}
+
+impl Aligned {
+    /// An evaluator of models over `base` against this recording.
+    pub fn evaluator(&self, base: ModelSpec) -> Evaluator<'_> {
+        Evaluator {
+            base,
+            rec: &self.rec_sync,
+            clock: &self.clock,
+            fit_clock: &self.fit_clock,
+            fit_samples: self.fit_samples,
+            samples: self.samples,
+            sample_rate_hz: self.sample_rate_hz,
+        }
+    }
+}
+
+/// Step 1 (align): the tacho's speed profile, the nominal model on it at the
+/// recording's torque, and the recording's synchronous picture.
+pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Aligned, DiagnoseError> {
     let mesh = match &opts.mesh {
         Some(m) => m.clone(),
         None => rig
@@ -195,15 +254,23 @@ pub fn diagnose(
     let teeth = [nominal.teeth(Shaft::Pinion)?, nominal.teeth(Shaft::Gear)?];
     let fs = rec.sample_rate_hz;
     let n = rec.len();
-    progress("aligning: tacho, speed profile");
     let nominal_hz = rec
         .operating_point
         .pinion_shaft_hz()
         .unwrap_or(rig.drive().speed_rad_per_s / std::f64::consts::TAU);
     let pulses = pinion_pulses(rec, teeth[0], nominal_hz)?;
-    let clock = ShaftClock::new(pulses.clone(), teeth, fs, n)?.with_band(opts.band_hz);
-    let (fit_clock, fit_samples) = clock.fit_half(n)?;
     let (omega, phi0, drift) = fit_speed_profile(&pulses)?;
+    let smooth = sync::profile_pulse_times(&pulses, omega, phi0, drift);
+    let rms = (pulses.iter().zip(&smooth).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / pulses.len() as f64).sqrt();
+    // Quantised to the sample, pulses scatter by 1/√12 of a sample about the
+    // true crossings; a profile within one sample of them is the cleaner clock.
+    let clock_pulses = if rms * fs <= SMOOTH_CLOCK_SAMPLES {
+        smooth
+    } else {
+        pulses
+    };
+    let clock = ShaftClock::new(clock_pulses, teeth, fs, n)?.with_band(opts.band_hz);
+    let (fit_clock, fit_samples) = clock.fit_half(n)?;
     nominal.rig.drive.speed_rad_per_s = omega;
     nominal.rig.drive.speed_drift_rad_per_s2 = 0.0;
     if let Some(t) = rec.operating_point.pinion_torque_nm {
@@ -228,38 +295,50 @@ pub fn diagnose(
         )));
     }
     let rec_sync = clock.analyse(&channels)?;
-    progress("simulating the nominal model");
-    let ev0 = Evaluator {
-        base: nominal.clone(),
-        rec: &rec_sync,
-        clock: &clock,
-        fit_clock: &fit_clock,
+    Ok(Aligned {
+        nominal,
+        clock,
+        fit_clock,
         fit_samples,
+        rec_sync,
+        channels,
         samples: n,
         sample_rate_hz: fs,
-    };
-    let nominal_sim = nominal.simulate(n, fs)?;
-    let nominal_eval = ev0.score(clock.analyse(&nominal_sim.channels)?, Vec::new());
-    let (base_spec, calibration) = if opts.calibrate {
-        progress("calibrating mesh stiffness scale and damping");
-        calibrate::calibrate(&ev0, &nominal_eval)?
+    })
+}
+
+/// Diagnoses `rec` against the nominal model of `rig`.
+pub fn diagnose(
+    rig: &Rig,
+    rec: &Recording,
+    opts: &DiagnoseOptions,
+    progress: Progress,
+) -> Result<Diagnosis, DiagnoseError> {
+    progress("aligning: tacho, speed profile");
+    let al = align(rig, rec, opts)?;
+    let (n, fs) = (al.samples, al.sample_rate_hz);
+    let nominal = al.nominal.clone();
+    let rec_sync = &al.rec_sync;
+    progress("simulating the nominal model");
+    let ev0 = al.evaluator(nominal.clone());
+    let uncalibrated = ev0.run_spec(&nominal, Vec::new())?;
+    let (base_spec, calibration, calibrated) = if opts.calibrate {
+        progress("calibrating acquisition delay, mesh stiffness scale and damping");
+        calibrate::calibrate(&ev0, &uncalibrated)?
     } else {
-        (nominal.clone(), Vec::new())
+        (nominal.clone(), Vec::new(), uncalibrated.clone())
     };
     let mut ev = Evaluator {
         base: base_spec.clone(),
         ..ev0
     };
-    let mut base = if calibration.is_empty() {
-        nominal_eval.clone()
-    } else {
-        ev.run_full(Vec::new())?
-    };
-    let mismatches = locate::locate(&rec_sync, &base.sync);
+    let mut base = calibrated.clone();
+    let mismatches = locate::locate(rec_sync, &base.sync);
     let mut findings: Vec<Finding> = Vec::new();
     let mut kept: Vec<Effect> = Vec::new();
+    let mut tried: Vec<CandidateScore> = Vec::new();
     for round in 0..MAX_EFFECTS {
-        let located = locate::locate(&rec_sync, &base.sync);
+        let located = locate::locate(rec_sync, &base.sync);
         let candidates = hypothesise(&located, &kept, rec);
         if candidates.is_empty() {
             break;
@@ -279,9 +358,16 @@ pub fn diagnose(
             })
             .collect();
         let mut best: Option<(f64, String, Evaluated)> = None;
-        for (_, evidence, r) in fitted {
+        for (kind, evidence, r) in fitted {
             let e = r?;
             let gain = base.j[2] - e.j[2];
+            tried.push(CandidateScore {
+                round: round + 1,
+                effect: e.effects.last().cloned(),
+                kind: kind.name(),
+                fit_gain: base.j[1] - e.j[1],
+                held_out_gain: gain,
+            });
             if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| gain > b.0) {
                 best = Some((gain, evidence, e));
             }
@@ -290,13 +376,12 @@ pub fn diagnose(
             break;
         };
         let Some(effect) = e.effects.last().cloned() else { break };
-        let before = objective::level_error_db(&rec_sync, &[&base.sync, &e.sync]);
         findings.push(Finding {
             effect: effect.clone(),
             confidence: gain / (gain + CONFIDENCE_HALF_GAIN),
             evidence,
-            fit_before_db: before[0],
-            fit_after_db: before[1],
+            fit_before: objective::fit_metric(rec_sync, &base.sync),
+            fit_after: objective::fit_metric(rec_sync, &e.sync),
             held_out_gain: gain,
         });
         effect.apply(&mut ev.base)?;
@@ -307,19 +392,24 @@ pub fn diagnose(
         };
     }
     findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
-    progress("simulating the updated model");
-    let final_sim = ev.base.simulate(n, fs)?;
-    let final_sync = clock.analyse(&final_sim.channels)?;
-    let fit = objective::level_error_db(&rec_sync, &[&nominal_eval.sync, &final_sync]);
+    progress("simulating the calibrated nominal and the updated model");
+    let (before_sim, final_sim) = rayon::join(|| base_spec.simulate(n, fs), || ev.base.simulate(n, fs));
+    let (before_sim, final_sim) = (before_sim?, final_sim?);
+    let fit = [
+        objective::fit_metric(rec_sync, &calibrated.sync),
+        objective::fit_metric(rec_sync, &base.sync),
+    ];
     Ok(Diagnosis {
         mismatches,
         findings,
         calibration,
-        fit_db: [fit[0], fit[1]],
+        candidates: tried,
+        fit,
+        fit_uncalibrated: objective::fit_metric(rec_sync, &uncalibrated.sync),
         recording: rec_sync.clone(),
-        models: [nominal_eval.sync, final_sync],
-        signals: [nominal_sim, final_sim],
-        channels: channels.into_iter().map(|c| c.0).collect(),
+        models: [calibrated.sync, base.sync],
+        signals: [before_sim, final_sim],
+        channels: al.channels.iter().map(|c| c.0.clone()).collect(),
         sample_rate_hz: fs,
     })
 }

@@ -8,8 +8,8 @@ use super::effects::Shaft;
 use super::DiagnoseError;
 use crate::gear::{GearSpec, ToothFaults};
 use crate::lumped::{
-    lumped12_from_rig, simulate, HousingSensor, Lumped18, Lumped6, Lumped8, LumpedModel, MassUnbalance, SimOptions,
-    SpeedSchedule,
+    housing_channel_prefix, lumped12_from_rig, simulate, HousingSensor, Lumped18, Lumped6, Lumped8, LumpedModel,
+    MassUnbalance, SimOptions, SpeedSchedule,
 };
 use crate::scene::{Axis, ProbeKind, Rig};
 use crate::signal::resample::decimate;
@@ -41,6 +41,10 @@ pub struct ModelSpec {
     /// Scale of the mesh stiffness (calibration; applied to both gears' Young's
     /// modulus, to which every term of the potential-energy TVMS is proportional).
     pub stiffness_scale: f64,
+    /// Delay of the accelerometer channels behind the tacho, s (calibration,
+    /// default 0): the acquisition's timing between the tacho edge and the
+    /// converters, which no model of the rig holds (see [`super::calibrate`]).
+    pub delay_s: f64,
 }
 
 /// A simulated run in the recording's layout.
@@ -76,6 +80,7 @@ impl ModelSpec {
             housing: None,
             schedule: SpeedSchedule::default(),
             stiffness_scale: 1.0,
+            delay_s: 0.0,
         })
     }
 
@@ -172,6 +177,11 @@ impl ModelSpec {
         let err =
             |e: crate::lumped::LumpedError| DiagnoseError::Model(format!("model of {}: {e}", rig.source().display()));
         match self.model {
+            ModelChoice::Contact => Err(DiagnoseError::Model(
+                "the contact model cannot diagnose yet: it runs at constant speed (no speed schedule, no \
+                 unbalance force); diagnose with lumped6, lumped8, lumped12 or lumped18"
+                    .into(),
+            )),
             ModelChoice::Lumped6 => {
                 let mut m = Lumped6::from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
                 m.set_speed_schedule(self.schedule);
@@ -227,7 +237,8 @@ impl ModelSpec {
             let prefix = if *link == pinion_link {
                 "acc".to_string()
             } else {
-                housing_prefix(rig, link)
+                let gear_link = self.link_of(Shaft::Gear)?;
+                housing_channel_prefix(rig, link, &pinion_link, &gear_link)
                     .filter(|pre| rec.samples(&format!("{pre}_acc_x")).is_some())
                     .map(|pre| format!("{pre}_acc"))
                     .ok_or_else(|| {
@@ -252,6 +263,9 @@ impl ModelSpec {
                 };
                 let mut x = decimate(&sensed, MODEL_OVERSAMPLE)?;
                 x.resize(samples, 0.0);
+                if self.delay_s != 0.0 {
+                    x = delayed(&x, self.delay_s * sample_rate_hz);
+                }
                 channels.push((name.clone(), x));
             }
         }
@@ -265,25 +279,51 @@ impl ModelSpec {
     }
 }
 
-/// The lumped18 channel prefix (`pinion_housing_1`, …) of the housing whose
-/// link is `link`, numbered by the axial order of the bearings on the gear's
-/// link (as `Lumped18::from_rig` orders them).
-fn housing_prefix(rig: &Rig, link: &str) -> Option<String> {
-    let housing = rig.housings().iter().find(|h| h.link == link)?;
-    let mesh = rig.meshes().first()?;
-    for (gear, name) in [(&mesh.spec.pinion.name, "pinion"), (&mesh.spec.gear.name, "gear")] {
-        let shaft_link = &rig.gear(gear)?.link;
-        let mut zs: Vec<(f64, bool)> = rig
-            .bearings_on(shaft_link)
-            .map(|b| {
-                let on = matches!(&b.support, crate::scene::Support::Housing(h) if *h == housing.name);
-                (b.position_m.z, on)
-            })
-            .collect();
-        zs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some(k) = zs.iter().position(|(_, on)| *on) {
-            return Some(format!("{name}_housing_{}", k + 1));
+/// `x` delayed by `d` samples (any real d): the band-limited shift, a linear
+/// phase e^{−iωd} on the spectrum of the record zero-padded to twice its length
+/// (so that nothing wraps around its ends).
+pub fn delayed(x: &[f64], d: f64) -> Vec<f64> {
+    use rustfft::num_complex::Complex64;
+    let n = x.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let m = (2 * n).next_power_of_two();
+    let mut planner = rustfft::FftPlanner::<f64>::new();
+    let mut buf: Vec<Complex64> = x.iter().map(|&v| Complex64::new(v, 0.0)).collect();
+    buf.resize(m, Complex64::new(0.0, 0.0));
+    planner.plan_fft_forward(m).process(&mut buf);
+    for (k, c) in buf.iter_mut().enumerate() {
+        // Signed frequency index; the Nyquist bin gets the real part of its shift.
+        let f = if k <= m / 2 { k as f64 } else { k as f64 - m as f64 };
+        let w = -std::f64::consts::TAU * f * d / m as f64;
+        *c *= if k == m / 2 {
+            Complex64::new(w.cos(), 0.0)
+        } else {
+            Complex64::from_polar(1.0, w)
+        };
+    }
+    planner.plan_fft_inverse(m).process(&mut buf);
+    buf.iter().take(n).map(|c| c.re / m as f64).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Band-limited shift of a tone at 0.2 f_s: exact but for the ends; the
+    /// interior error stays below 1e-6 of the amplitude (padding keeps the
+    /// circular wrap out, and the tone's leakage is what is left).
+    const SHIFT_TOLERANCE: f64 = 1e-3;
+
+    #[test]
+    fn delayed_shifts_a_tone_by_a_fraction_of_a_sample() {
+        let w = std::f64::consts::TAU * 0.2;
+        let x: Vec<f64> = (0..4096).map(|k| (w * k as f64).sin()).collect();
+        let y = delayed(&x, 0.37);
+        for (k, v) in y.iter().enumerate().take(3500).skip(500) {
+            let expected = (w * (k as f64 - 0.37)).sin();
+            assert!((v - expected).abs() < SHIFT_TOLERANCE, "sample {k}: {v} vs {expected}");
         }
     }
-    None
 }

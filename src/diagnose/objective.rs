@@ -14,27 +14,34 @@
 //! noise. It is computed on the fit half (A) for fitting and on the held-out
 //! half (B) for selection.
 //!
-//! **Metric (reported `fit`).** The RMS, over the orders where the recording or
-//! a compared model stands 3σ above the recording's noise, of the level
-//! difference |20 log₁₀(max(|X_rec|, 2σ) / max(|X_mod|, 2σ))| in dB: a line
-//! the model misses counts its height over the noise floor, a line matched
-//! within noise counts ~0 dB; lines big and small weigh alike (a sideband
-//! 30 dB below the mesh line matters as much as the mesh line), which is what
-//! a diagnosis needs; bins at the noise floor are left out, since no model can
-//! fit noise.
-
+//! **Metric (reported `fit`).** The same J over the whole recording, as the
+//! chi-square excess per compared order line E = J/n − 1 ([`fit_metric`]):
+//! E ≈ 0 (± √(2/n)) when the model matches the recording within its noise and
+//! the model tolerance, and E is the mean excess power of what the model
+//! misses, in units of each line's own noise, otherwise. One quantity is
+//! fitted, selected on and reported, so a fit can never improve the objective
+//! and worsen the report (an earlier dB-level metric did: it compared
+//! magnitudes only while J compared complex lines, and a candidate that shrank
+//! mesh lines whose phase the model had wrong lowered J and raised the dB
+//! error). Complex lines are kept on purpose: the phase of an order line
+//! relative to the tacho is what places an eccentricity's phase and a fault's
+//! tooth; the acquisition delay that would otherwise corrupt it is calibrated
+//! first ([`super::calibrate`]).
+//!
 use rustfft::num_complex::Complex64;
 
 use super::effects::Shaft;
 use super::sync::{Half, OrderSet, SyncSpectra};
 
-/// Relative amplitude error ρ of the nominal model's lines that is not
-/// counted as a mismatch: 25 % (≈ 2 dB). A planar 6-DOF model and the
-/// spatial 18-DOF model of the same rig A differ on the mesh lines below
-/// 6 kHz by this much (with ρ = 10 % a control recording of lumped18 showed a
-/// mesh-line mismatch against lumped6 at Z = 60), and no catalogue effect is
+/// Relative (complex) error ρ of the nominal model's lines that is not counted
+/// as a mismatch: 10 %. Measured, not tuned: on rig A the planar 6-DOF model and
+/// the spatial 18-DOF model (tilting discs, the mesh in 20 slices, bearing
+/// housings: `assets/recordings/rig_a_lumped18.urdf`) of the same rig differ on
+/// the mesh harmonics below 6 kHz by at most 8 % (|X₆ − X₁₈| / |X₁₈|, 4 % in
+/// amplitude and 4° in phase, once the acquisition delay is calibrated;
+/// `tests/diagnose_rig_a.rs` checks it stays below ρ). No catalogue effect is
 /// meant to absorb the difference between two models of one rig.
-pub const MODEL_TOLERANCE: f64 = 0.25;
+pub const MODEL_TOLERANCE: f64 = 0.10;
 
 /// Whether order k of `shaft` takes part (gear mesh orders are the pinion's).
 pub fn counted(shaft: Shaft, k: usize, teeth: [u32; 2]) -> bool {
@@ -67,15 +74,27 @@ pub fn channel_pairs(rec: &SyncSpectra, model: &SyncSpectra) -> Vec<(usize, usiz
 
 /// J of `model` against `rec` on `half`, and the number of bins.
 pub fn objective(rec: &SyncSpectra, model: &SyncSpectra, half: Half) -> (f64, usize) {
+    delayed_objective(rec, model, half, 0.0)
+}
+
+/// J of `model` delayed by `delay_s` (each order line turned by e^{−iωτ} at
+/// its mean frequency) against `rec` on `half`, and the number of bins.
+pub fn delayed_objective(rec: &SyncSpectra, model: &SyncSpectra, half: Half, delay_s: f64) -> (f64, usize) {
     let (mut j, mut n) = (0.0, 0usize);
     for (ci, mi) in channel_pairs(rec, model) {
-        for shaft in Shaft::BOTH {
+        for (si, shaft) in Shaft::BOTH.into_iter().enumerate() {
             let r = rec.set(ci, shaft, half);
             let m = model.set(mi, shaft, half);
             let w = weights(r);
+            let step = -std::f64::consts::TAU * rec.shaft_hz[si] * delay_s;
             for (k, (wk, (a, b))) in w.iter().zip(r.coef.iter().zip(&m.coef)).enumerate() {
                 if counted(shaft, k, rec.teeth) {
-                    j += wk * (a - b).norm_sqr();
+                    let turn = if delay_s == 0.0 {
+                        Complex64::new(1.0, 0.0)
+                    } else {
+                        Complex64::from_polar(1.0, step * k as f64)
+                    };
+                    j += wk * (a - b * turn).norm_sqr();
                     n += 1;
                 }
             }
@@ -93,45 +112,11 @@ pub fn contributions(r: &OrderSet, m: &OrderSet) -> Vec<f64> {
         .collect()
 }
 
-/// The dB metric of each of `models` against `rec` (whole recording), on the
-/// orders where the recording or any of `models` stands 3σ above the noise.
-pub fn level_error_db(rec: &SyncSpectra, models: &[&SyncSpectra]) -> Vec<f64> {
-    let mut sums = vec![0.0; models.len()];
-    let mut count = 0usize;
-    for (ci, n) in rec.channels.iter().enumerate() {
-        let idx: Vec<Option<usize>> = models.iter().map(|m| m.channels.iter().position(|c| c == n)).collect();
-        if idx.iter().any(Option::is_none) {
-            continue;
-        }
-        for shaft in Shaft::BOTH {
-            let r = rec.set(ci, shaft, Half::All);
-            let sets: Vec<&OrderSet> = models
-                .iter()
-                .zip(&idx)
-                .filter_map(|(m, i)| i.map(|i| m.set(i, shaft, Half::All)))
-                .collect();
-            for k in 0..r.coef.len() {
-                if !counted(shaft, k, rec.teeth) {
-                    continue;
-                }
-                let sigma = r.var[k].sqrt().max(floor2(r).sqrt());
-                let level = |c: Complex64| c.norm();
-                let significant = level(r.coef[k]) > 3.0 * sigma
-                    || sets
-                        .iter()
-                        .any(|s| s.coef.get(k).is_some_and(|c| level(*c) > 3.0 * sigma));
-                if !significant {
-                    continue;
-                }
-                count += 1;
-                let fl = 2.0 * sigma;
-                for (acc, s) in sums.iter_mut().zip(&sets) {
-                    let m = s.coef.get(k).map_or(0.0, |c| level(*c));
-                    let d = 20.0 * (level(r.coef[k]).max(fl) / m.max(fl)).log10();
-                    *acc += d * d;
-                }
-            }
-        }
-    }
-    sums.iter().map(|s| (s / count.max(1) as f64).sqrt()).collect()
+/// The reported fit metric of `model` against `rec` over the whole recording:
+/// the chi-square excess per compared order line, E = J/n − 1 (see the module
+/// doc). The same J the fits minimise and the selection judges, so a fit that
+/// lowers J lowers E.
+pub fn fit_metric(rec: &SyncSpectra, model: &SyncSpectra) -> f64 {
+    let (j, n) = objective(rec, model, Half::All);
+    j / n.max(1) as f64 - 1.0
 }

@@ -17,7 +17,7 @@ use crate::plot::{stacked_panels, Panel, Series};
 use crate::record::Recording;
 
 /// Name of the reported metric.
-pub const METRIC: &str = "synchronous_level_error_db";
+pub const METRIC: &str = "order_line_chi2_excess";
 
 fn mismatch_json(m: &Mismatch) -> Value {
     json!({
@@ -37,8 +37,8 @@ fn finding_json(f: &Finding) -> Value {
         "confidence": f.confidence,
         "parameters": f.effect.parameters(),
         "evidence": f.evidence,
-        "fit_before": f.fit_before_db,
-        "fit_after": f.fit_after_db,
+        "fit_before": f.fit_before,
+        "fit_after": f.fit_after,
         "held_out_gain": f.held_out_gain,
     })
 }
@@ -52,7 +52,12 @@ pub fn report_json(d: &Diagnosis) -> Value {
         "calibration": d.calibration.iter().map(|c| json!({
             "parameter": c.parameter, "nominal": c.nominal, "fitted": c.fitted, "bounds": c.bounds,
         })).collect::<Vec<_>>(),
-        "fit": {"metric": METRIC, "before": d.fit_db[0], "after": d.fit_db[1]},
+        "fit": {"metric": METRIC, "before": d.fit[0], "after": d.fit[1], "before_calibration": d.fit_uncalibrated},
+        "candidates": d.candidates.iter().map(|c| json!({
+            "round": c.round, "effect": c.kind,
+            "parameters": c.effect.as_ref().map(|e| e.parameters()),
+            "fit_gain": c.fit_gain, "held_out_gain": c.held_out_gain,
+        })).collect::<Vec<_>>(),
     })
 }
 
@@ -68,11 +73,11 @@ pub fn finding_sentence(f: &Finding) -> String {
         })
         .collect();
     format!(
-        "The model lacks {}: with {} the synchronous level error falls from {:.2} to {:.2} dB, and the held-out half improves by {:.0} (confidence {:.2}). Evidence: {}.",
+        "The model lacks {}: with {} the order-line chi-square excess falls from {:.3} to {:.3}, and the held-out half improves by {:.0} (confidence {:.2}). Evidence: {}.",
         f.effect.name(),
         params.join(", "),
-        f.fit_before_db,
-        f.fit_after_db,
+        f.fit_before,
+        f.fit_after,
         f.held_out_gain,
         f.confidence,
         f.evidence
@@ -196,8 +201,8 @@ fn html(d: &Diagnosis, plots: &[String]) -> String {
     let _ = writeln!(s, "<h1>Diagnosis: {verdict}</h1>");
     let _ = writeln!(
         s,
-        "<p>Fit ({METRIC}, RMS level error of the synchronous order lines above the noise): nominal model {:.2} dB, updated model {:.2} dB.</p>",
-        d.fit_db[0], d.fit_db[1]
+        "<p>Fit ({METRIC}: J/n − 1, the chi-square of the TSA order lines of every channel against each line's noise and the model tolerance, per line, less the 1 that noise alone gives): calibrated nominal model {:.3}, updated model {:.3} (before calibration {:.3}).</p>",
+        d.fit[0], d.fit[1], d.fit_uncalibrated
     );
     let _ = writeln!(s, "<h2>Findings</h2>");
     if d.findings.is_empty() {

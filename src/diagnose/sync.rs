@@ -311,3 +311,59 @@ pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 3]), Diagn
     let c3 = 4.0 * p[4] / tmax.powi(4);
     Ok((omega, p[0], [c1, c2, c3]))
 }
+
+/// The pulse times of the fitted speed profile (Ω, φ₀, drift of
+/// [`fit_speed_profile`]): the roots of φ(t) = 2πk for each pulse k of
+/// `pulses_s`, by Newton's method from the measured time. A tacho sampled with
+/// the accelerometers places each pulse on a sample, up to ±½ sample early or
+/// late; where the smooth profile explains the pulses to within that, its
+/// pulse times are the better clock (no per-revolution jitter, which would
+/// smear the high orders of the TSA: ±½ sample is ±39° at 5.5 kHz for rig A).
+pub fn profile_pulse_times(pulses_s: &[f64], omega: f64, phi0: f64, drift: [f64; 3]) -> Vec<f64> {
+    let [c1, c2, c3] = drift;
+    let phi = |t: f64| phi0 + omega * t + c1 * t * t / 2.0 + c2 * t.powi(3) / 3.0 + c3 * t.powi(4) / 4.0;
+    let rate = |t: f64| omega + c1 * t + c2 * t * t + c3 * t.powi(3);
+    pulses_s
+        .iter()
+        .enumerate()
+        .map(|(k, &t0)| {
+            let target = std::f64::consts::TAU * k as f64;
+            let mut t = t0;
+            for _ in 0..8 {
+                let w = rate(t);
+                if w.abs() < 1e-9 {
+                    break;
+                }
+                t -= (phi(t) - target) / w;
+            }
+            t
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Newton on a quartic from within a sample converges to rounding.
+    const ROOT_TOLERANCE_S: f64 = 1e-12;
+
+    #[test]
+    fn profile_pulse_times_are_the_roots_of_the_fitted_angle() {
+        let (omega, phi0, drift) = (188.5, 0.2, [0.25, 0.05, -0.01]);
+        let phi = |t: f64| {
+            phi0 + omega * t + drift[0] * t * t / 2.0 + drift[1] * t.powi(3) / 3.0 + drift[2] * t.powi(4) / 4.0
+        };
+        // Rough pulse times (as a sample-quantised tacho gives them).
+        let rough: Vec<f64> = (0..100)
+            .map(|k| ((std::f64::consts::TAU * k as f64 - phi0) / omega * 25_600.0).round() / 25_600.0)
+            .collect();
+        let exact = profile_pulse_times(&rough, omega, phi0, drift);
+        for (k, t) in exact.iter().enumerate() {
+            assert!(
+                (phi(*t) - std::f64::consts::TAU * k as f64).abs() < ROOT_TOLERANCE_S * omega * 10.0,
+                "pulse {k}"
+            );
+        }
+    }
+}

@@ -48,6 +48,34 @@ pub struct Lumped18Params {
 /// The 18-DOF model (a [`SpatialPair`] built from [`Lumped18Params`]).
 pub type Lumped18 = SpatialPair;
 
+/// The channel prefix (`pinion_housing_1`, …) under which the 18-DOF model
+/// reports the housing whose link is `link` in `rig`: housings are numbered by
+/// the axial order of their bearings on the gear's link (`pinion_link` or
+/// `gear_link`), as [`Lumped18Params`] orders them; `None` when no bearing of
+/// either link sits on that housing.
+pub fn housing_channel_prefix(
+    rig: &crate::scene::Rig,
+    link: &str,
+    pinion_link: &str,
+    gear_link: &str,
+) -> Option<String> {
+    let housing = rig.housings().iter().find(|h| h.link == link)?;
+    for (shaft, name) in [(pinion_link, "pinion"), (gear_link, "gear")] {
+        let mut zs: Vec<(f64, bool)> = rig
+            .bearings_on(shaft)
+            .map(|b| {
+                let on = matches!(&b.support, crate::scene::Support::Housing(h) if *h == housing.name);
+                (b.position_m.z, on)
+            })
+            .collect();
+        zs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some(k) = zs.iter().position(|(_, on)| *on) {
+            return Some(format!("{name}_housing_{}", k + 1));
+        }
+    }
+    None
+}
+
 /// Names of the housing accelerations the 18-DOF model reports beside the standard probes.
 pub const HOUSING_CHANNELS: [&str; 8] = [
     "pinion_housing_1_acc_x",

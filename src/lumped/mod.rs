@@ -30,7 +30,7 @@ pub use from_rig::lumped12_from_rig;
 pub use governor::SpeedGovernor;
 pub use housing_sensor::HousingSensor;
 pub use lumped12::{Lumped12, Lumped12Params, TwoBearings};
-pub use lumped18::{Lumped18, Lumped18Params, ShaftSupports, HOUSING_CHANNELS};
+pub use lumped18::{housing_channel_prefix, Lumped18, Lumped18Params, ShaftSupports, HOUSING_CHANNELS};
 pub use lumped6::{Lumped6, Lumped6Params};
 pub use lumped8::{Lumped8, Lumped8Params};
 pub use mesh_force::{Approach, MeshCoupling, MeshLoad, StiffnessSource, SwitchTable};
