@@ -5,11 +5,13 @@
 //! cargo run --release --no-default-features --example concealed -- OUTDIR [DURATION_S] [CASE…]
 //! ```
 //! Recordings are `OUTDIR/CASE.csv.gz` + `CASE.json`; `CASE.truth.json` lists
-//! the effects and parameters switched on.
+//! the effects and parameters switched on. CASE `ci` writes the two short
+//! recordings shipped under `assets/recordings/` (`concealed::ci_cases`):
+//! `cargo run --release --no-default-features --example concealed -- assets/recordings 2 ci`.
 
 use std::path::PathBuf;
 
-use geartwin::diagnose::concealed::{cases, clean_run, recording};
+use geartwin::diagnose::concealed::{cases, ci_cases, clean_run, recording};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -19,8 +21,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let rig = geartwin::scene::load(std::path::Path::new("assets/recordings/rig_a_lumped18.urdf"))?;
     let fs = 25_600.0;
     std::fs::create_dir_all(&out)?;
-    for case in cases() {
-        if !wanted.is_empty() && !wanted.iter().any(|w| w == case.name) {
+    let set = if wanted.iter().any(|w| w == "ci") {
+        ci_cases()
+    } else {
+        cases()
+    };
+    for case in set {
+        if !wanted.is_empty() && !wanted.iter().any(|w| w == case.name || w == "ci") {
             continue;
         }
         let clean = clean_run(&rig, &case, duration, fs)?;

@@ -176,9 +176,13 @@ enum Command {
         /// Mesh of the scene (default: the first).
         #[arg(long)]
         mesh: Option<String>,
-        /// Keep the nominal mesh stiffness and damping (no calibration).
+        /// No calibration (acquisition delay, mesh stiffness and damping stay nominal).
         #[arg(long)]
         no_calibration: bool,
+        /// Fit every catalogue effect in the first round, located or not: the
+        /// held-out gains of effects that are not there (report.json `candidates`).
+        #[arg(long)]
+        all_candidates: bool,
     },
 }
 
@@ -299,6 +303,7 @@ fn main() -> ExitCode {
             model,
             mesh,
             no_calibration,
+            all_candidates,
         } => diagnose::run(&DiagnoseArgs {
             scene,
             recording,
@@ -306,6 +311,7 @@ fn main() -> ExitCode {
             model,
             mesh,
             no_calibration,
+            all_candidates,
         }),
     };
     match result {

@@ -28,6 +28,8 @@ pub struct DiagnoseArgs {
     pub mesh: Option<String>,
     /// Skip the calibration of stiffness scale and damping.
     pub no_calibration: bool,
+    /// Fit every catalogue effect in the first round (null distribution of the gains).
+    pub all_candidates: bool,
 }
 
 /// Runs the command; returns the text to print.
@@ -38,6 +40,7 @@ pub fn run(args: &DiagnoseArgs) -> Result<String> {
         model: args.model,
         mesh: args.mesh.clone(),
         calibrate: !args.no_calibration,
+        all_candidates: args.all_candidates,
         ..DiagnoseOptions::default()
     };
     // Drawn on stderr only when it is a terminal: quiet when piped.

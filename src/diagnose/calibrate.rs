@@ -17,7 +17,13 @@
 //! A 3 × 3 grid (in parallel) on ln(scale) × ln(ζ), a quadratic surface fitted
 //! to J_A on it, one run at its minimum; the best point is kept only if it
 //! lowers J on the held-out half by [`super::KEEP_GAIN`] — a control recording
-//! of the rig as the scene describes it keeps the nominal values.
+//! of the rig as the scene describes it keeps the nominal values. Stiffness and
+//! damping move the same mesh harmonics that a support stiffness, a housing or
+//! a profile deviation moves, so they are not fitted ahead of the hypotheses
+//! (they would absorb part of an effect and leave the rest to be explained by
+//! another, wrong one): [`super::diagnose`] fits them beside each round's
+//! candidates, and takes them, as calibration and never as a finding, only
+//! when they explain the held-out half better than every candidate.
 
 use rayon::prelude::*;
 
@@ -78,12 +84,12 @@ fn spec_at(base: &ModelSpec, scale: f64, zeta: f64) -> ModelSpec {
     s
 }
 
-/// The calibrated model and what was calibrated, with the nominal model's
-/// run at the fitted delay (the base every later gain is measured from).
-pub fn calibrate(
+/// The model with the fitted acquisition delay, its calibration record and
+/// its run (the base every later gain is measured from).
+pub fn calibrate_delay(
     ev: &Evaluator,
     nominal: &Evaluated,
-) -> Result<(ModelSpec, Vec<Calibrated>, Evaluated), DiagnoseError> {
+) -> Result<(ModelSpec, Calibrated, Evaluated), DiagnoseError> {
     let bound = delay_bound_s(ev);
     let tau = fit_delay(ev.rec, &nominal.sync, ev.sample_rate_hz, bound);
     let mut delayed = ev.base.clone();
@@ -94,15 +100,14 @@ pub fn calibrate(
         fitted: tau,
         bounds: [-bound, bound],
     };
-    let ev = Evaluator { base: delayed, ..*ev };
-    let nominal = ev.run_spec(&ev.base, Vec::new())?;
-    let (spec, mut rest, run) = stiffness_and_damping(&ev, &nominal)?;
-    rest.insert(0, delay);
-    Ok((spec, rest, run))
+    let run = ev.run_spec(&delayed, Vec::new())?;
+    Ok((delayed, delay, run))
 }
 
-/// Mesh stiffness scale and damping ratio about `ev.base` (whose run is `nominal`).
-fn stiffness_and_damping(
+/// Mesh stiffness scale and damping ratio about `ev.base` (whose run is
+/// `nominal`): the calibrated model, what was calibrated (empty when the
+/// held-out half does not improve by [`KEEP_GAIN`]) and its run.
+pub fn stiffness_and_damping(
     ev: &Evaluator,
     nominal: &Evaluated,
 ) -> Result<(ModelSpec, Vec<Calibrated>, Evaluated), DiagnoseError> {

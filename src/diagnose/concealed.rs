@@ -80,7 +80,10 @@ pub fn cases() -> Vec<Case> {
             vec![Effect::ToothCrack {
                 shaft: Pinion,
                 tooth: 7,
-                depth_m: 0.8e-3,
+                // 0.8 mm is below what 4 s of averaging at 10 % noise shows
+                // (sideband family Z = 3.4 against the 5 of `locate`); 1.2 mm
+                // gives Z = 8.5 (smallest located ≈ 1.0 mm, Z ∝ depth^2.3).
+                depth_m: 1.2e-3,
             }],
             0.10,
             4,
@@ -162,6 +165,22 @@ pub fn cases() -> Vec<Case> {
             12,
         ),
     ]
+}
+
+/// The short control shipped under `assets/recordings/` for the CI tests
+/// (`tests/diagnose_rig_a.rs`): 2 s (60 pinion and 16 gear revolutions), so
+/// that its diagnosis runs in seconds. The eccentricity the CI tests find is
+/// the 4 s `eccentricity_pinion` case of [`cases`], shipped as
+/// `assets/recordings/eccentricity_pinion.csv.gz`: at 2 s the held-out half
+/// does not confirm a pinion eccentricity (see the README's open issues).
+pub fn ci_cases() -> Vec<Case> {
+    vec![Case {
+        name: "rig_a_control_2s",
+        effects: vec![],
+        noise_fraction: 0.10,
+        drift: DRIFTS[1],
+        seed: 0x51_7cc1_b727_220a,
+    }]
 }
 
 /// A seeded xorshift64* generator of standard normal numbers.

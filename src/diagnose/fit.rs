@@ -55,6 +55,15 @@ pub enum CandidateKind {
 }
 
 impl CandidateKind {
+    /// Whether the effect acts on the mesh harmonics alone (every tooth alike,
+    /// nothing once per revolution), where the diagnosing model's own error lies.
+    pub fn mesh_only(self) -> bool {
+        matches!(
+            self,
+            CandidateKind::Support(_) | CandidateKind::Housing | CandidateKind::Profile(_) | CandidateKind::Friction
+        )
+    }
+
     /// The catalogue name.
     pub fn name(self) -> &'static str {
         match self {
@@ -80,6 +89,15 @@ pub struct Evaluated {
     pub sync: SyncSpectra,
     /// J on the whole recording, half A, half B.
     pub j: [f64; 3],
+}
+
+impl Evaluated {
+    /// Whether the geometry refused the effect (J = +∞). A fit-half run
+    /// ([`Evaluator::run`]) holds J_A only (its J and J_B are NaN), so this
+    /// looks at J_A: looking at J made every localised fit give up at once.
+    pub fn refused(&self) -> bool {
+        self.j[1] == f64::INFINITY
+    }
 }
 
 /// Runs models against the recording.
@@ -238,20 +256,31 @@ fn diff(a: &[Complex64], b: &[Complex64]) -> Vec<Complex64> {
 
 /// Fits candidate `kind` over the evaluator's base (whose run is `base`).
 /// `tooth_hint` seeds nothing but the evidence; the tooth is fitted.
-pub fn fit_candidate(ev: &Evaluator, base: &Evaluated, kind: CandidateKind) -> Result<Evaluated, DiagnoseError> {
+///
+/// `base_fit` is the base's run over the fit half ([`Evaluator::run`] with no
+/// effect): the responses Δ are differences of fit-half runs, so that what a
+/// shorter run does at its ends cancels out of them.
+pub fn fit_candidate(
+    ev: &Evaluator,
+    base: &Evaluated,
+    base_fit: &Evaluated,
+    kind: CandidateKind,
+) -> Result<Evaluated, DiagnoseError> {
     let lines = Lines::new(ev.rec, &base.sync);
-    let target = diff(&lines.rec(ev.rec), &lines.of(&base.sync));
-    let base_lines = lines.of(&base.sync);
+    let base_lines = lines.of(&base_fit.sync);
+    let target = diff(&lines.rec(ev.rec), &base_lines);
     let delta = |e: &Evaluated| diff(&lines.of(&e.sync), &base_lines);
     match kind {
-        CandidateKind::Eccentricity(shaft) => two_phase(ev, &lines, &target, &delta, 10e-6, 200e-6, |size, phase| {
-            Effect::GearEccentricity {
-                shaft,
-                eccentricity_m: size,
-                phase_rad: phase,
-            }
-        }),
-        CandidateKind::Unbalance(shaft) => two_phase(ev, &lines, &target, &delta, 1e-3, 0.5, |size, phase| {
+        CandidateKind::Eccentricity(shaft) => {
+            two_phase(ev, &lines, &target, &delta, shaft, 10e-6, 200e-6, |size, phase| {
+                Effect::GearEccentricity {
+                    shaft,
+                    eccentricity_m: size,
+                    phase_rad: phase,
+                }
+            })
+        }
+        CandidateKind::Unbalance(shaft) => two_phase(ev, &lines, &target, &delta, shaft, 1e-3, 0.5, |size, phase| {
             Effect::MassUnbalance {
                 shaft,
                 unbalance_kg_m: size,
@@ -307,7 +336,7 @@ pub fn fit_candidate(ev: &Evaluator, base: &Evaluated, kind: CandidateKind) -> R
         }
         CandidateKind::Support(shaft) => {
             let k0 = ev.base.support_stiffness_n_per_m(shaft)?;
-            golden_log(ev, k0 / 10.0, k0 * 10.0, 8, |k| Effect::SupportStiffness {
+            golden_log(ev, k0 / 10.0, k0 * 10.0, 10, |k| Effect::SupportStiffness {
                 shaft,
                 k_n_per_m: k,
             })
@@ -317,24 +346,28 @@ pub fn fit_candidate(ev: &Evaluator, base: &Evaluated, kind: CandidateKind) -> R
     }
 }
 
-/// Two runs at size `reference` and phases 0, π/2; least squares; a checking run.
+/// Two runs at size `reference` and phases 0, π/2; least squares on the lines
+/// of `shaft`'s TSA (which hold the mesh harmonics too: what is synchronous
+/// with the shaft that carries the effect); a checking run.
+#[allow(clippy::too_many_arguments)]
 fn two_phase(
     ev: &Evaluator,
     lines: &Lines,
     target: &[Complex64],
     delta: &dyn Fn(&Evaluated) -> Vec<Complex64>,
+    shaft: Shaft,
     reference: f64,
     max: f64,
     make: impl Fn(f64, f64) -> Effect,
 ) -> Result<Evaluated, DiagnoseError> {
     let e0 = ev.run(vec![make(reference, 0.0)])?;
     let e90 = ev.run(vec![make(reference, FRAC_PI_2)])?;
-    let (x, _) = lines.solve(target, &[delta(&e0), delta(&e90)], None);
+    let (x, _) = lines.solve(target, &[delta(&e0), delta(&e90)], Some(shaft));
     let size = (reference * x[0].hypot(x[1])).clamp(1e-3 * reference, max);
     let phase = x[1].atan2(x[0]);
     let first = ev.run(vec![make(size, phase)])?;
     // One Gauss–Newton step on the size: the checked run's response, scaled.
-    let (s, _) = lines.solve(target, &[delta(&first)], None);
+    let (s, _) = lines.solve(target, &[delta(&first)], Some(shaft));
     let scale = s[0];
     if (scale - 1.0).abs() > 0.03 && scale > 0.0 {
         let second = ev.run(vec![make((size * scale).clamp(1e-3 * reference, max), phase)])?;
@@ -359,7 +392,7 @@ fn localised(
 ) -> Result<Evaluated, DiagnoseError> {
     let z = ev.base.teeth(shaft)?;
     let e0 = ev.run(vec![make(0, reference)])?;
-    if !e0.j[0].is_finite() {
+    if e0.refused() {
         return Ok(e0);
     }
     let d0 = delta(&e0);
@@ -393,7 +426,7 @@ fn localised(
     let mut runs: Vec<Evaluated> = Vec::new();
     for _ in 0..4 {
         let e = ev.run(vec![make(tooth, size)])?;
-        if !e.j[0].is_finite() {
+        if e.refused() {
             size = 0.5 * (size + s_prev);
             continue;
         }
@@ -416,7 +449,10 @@ fn localised(
     Ok(runs.into_iter().min_by(|x, y| x.j[1].total_cmp(&y.j[1])).unwrap_or(e0))
 }
 
-/// Golden-section search of J_A over ln(p) in [lo, hi] with `runs` runs.
+/// Golden-section search of J_A over ln(p) in [lo, hi] with `runs` runs, then
+/// one run at the vertex of the parabola through the best three points (the
+/// golden bracket alone leaves ±0.618^(runs−2) of the log range, ±4 % in k
+/// for support stiffness; J is smooth in ln p near its minimum).
 fn golden_log(
     ev: &Evaluator,
     lo: f64,
@@ -430,18 +466,38 @@ fn golden_log(
     let mut d = a + g * (b - a);
     let mut fc = ev.run(vec![make(c.exp())])?;
     let mut fd = ev.run(vec![make(d.exp())])?;
+    let mut seen: Vec<(f64, f64)> = vec![(c, fc.j[1]), (d, fd.j[1])];
     for _ in 2..runs {
         if fc.j[1] < fd.j[1] {
             (b, d, fd) = (d, c, fc);
             c = b - g * (b - a);
             fc = ev.run(vec![make(c.exp())])?;
+            seen.push((c, fc.j[1]));
         } else {
             (a, c, fc) = (c, d, fd);
             d = a + g * (b - a);
             fd = ev.run(vec![make(d.exp())])?;
+            seen.push((d, fd.j[1]));
         }
     }
-    Ok(if fc.j[1] < fd.j[1] { fc } else { fd })
+    let best = if fc.j[1] < fd.j[1] { fc } else { fd };
+    seen.retain(|p| p.1.is_finite());
+    seen.sort_by(|p, q| p.1.total_cmp(&q.1));
+    if let [(x0, y0), (x1, y1), (x2, y2), ..] = seen[..] {
+        // Vertex of the parabola through three points (Brent 1973, ch. 5).
+        let num = (x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0);
+        let den = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
+        if den.abs() > 1e-300 {
+            let v = x1 - 0.5 * num / den;
+            if v > a.min(x0.min(x1.min(x2))) && v < b.max(x0.max(x1.max(x2))) && v.is_finite() {
+                let e = ev.run(vec![make(v.exp())])?;
+                if e.j[1] < best.j[1] {
+                    return Ok(e);
+                }
+            }
+        }
+    }
+    Ok(best)
 }
 
 /// Housing (f, ζ) fitted on the base's order lines, then one checking run.

@@ -59,12 +59,37 @@ pub enum DiagnoseError {
     Signal(#[from] crate::signal::SignalError),
 }
 
-/// Held-out gain of J (half B) that an effect must bring to be kept: 9, i.e.
-/// 3σ of a one-degree-of-freedom chi-square improvement; a fit to noise alone
-/// does not improve data it was not fitted on, so its gain is ≤ 0 on average.
-pub const KEEP_GAIN: f64 = 9.0;
-/// Held-out gain at which a finding's confidence is one half: 25 (5σ).
-pub const CONFIDENCE_HALF_GAIN: f64 = 25.0;
+/// Held-out gain of J (half B) that an effect acting on the mesh harmonics
+/// alone (support stiffness, housing, profile deviation, friction) must bring
+/// to be kept: 70; [`KEEP_GAIN`] for every other effect.
+///
+/// Noise alone cannot reach either: a p-parameter fit to noise on half A
+/// changes J on half B by −p ± √(2p) on average. What reaches further is the
+/// systematic difference between the diagnosing model and the rig (here
+/// lumped6 against lumped18), the same on both halves; it sits on the mesh
+/// harmonics (where the two models differ by up to 8 %), so the effects that
+/// act there can absorb part of it. Measured with `--all-candidates` (every
+/// fittable effect fitted, located or not) on the two 4 s controls
+/// (`concealed::cases`): the largest held-out gain of a mesh-only effect was 33
+/// (profile deviation of the pinion), of any other 10 (pinion eccentricity);
+/// each threshold is twice its class's largest control gain, rounded up.
+pub const KEEP_GAIN_MESH_ONLY: f64 = 70.0;
+/// Held-out gain an effect with a signature off the mesh harmonics (shaft
+/// orders, sidebands: eccentricity, unbalance, localised tooth faults) must
+/// bring to be kept: 25 (see [`KEEP_GAIN_MESH_ONLY`]); also the bar of the
+/// mesh stiffness and damping calibration.
+pub const KEEP_GAIN: f64 = 25.0;
+
+/// The held-out gain `kind` must bring; a finding's confidence is
+/// g / (g + that gain), one half at the threshold, so the controls' largest
+/// candidate gains map to at most 0.33.
+pub fn keep_gain(kind: CandidateKind) -> f64 {
+    if kind.mesh_only() {
+        KEEP_GAIN_MESH_ONLY
+    } else {
+        KEEP_GAIN
+    }
+}
 /// RMS distance (samples) of the tacho pulses from the fitted smooth speed
 /// profile below which the profile's pulse times are the clock: 1 sample, three
 /// times the 0.29-sample RMS of sample quantisation, and well below the speed
@@ -84,6 +109,10 @@ pub struct DiagnoseOptions {
     pub calibrate: bool,
     /// Upper end of the compared band, Hz (default [`sync::DEFAULT_BAND_HZ`]).
     pub band_hz: f64,
+    /// Fit every fittable catalogue effect in the first round, located or not
+    /// (default false): the null distribution of held-out gains on a control,
+    /// which [`KEEP_GAIN`] must stand above.
+    pub all_candidates: bool,
 }
 
 impl Default for DiagnoseOptions {
@@ -93,6 +122,7 @@ impl Default for DiagnoseOptions {
             mesh: None,
             calibrate: true,
             band_hz: sync::DEFAULT_BAND_HZ,
+            all_candidates: false,
         }
     }
 }
@@ -102,7 +132,7 @@ impl Default for DiagnoseOptions {
 pub struct Finding {
     /// The effect with its fitted parameters.
     pub effect: Effect,
-    /// Confidence 0..1 from the held-out gain g: g / (g + [`CONFIDENCE_HALF_GAIN`]).
+    /// Confidence 0..1 from the held-out gain g: g / (g + [`keep_gain`] of its kind).
     pub confidence: f64,
     /// The located mismatches that led to it, in words.
     pub evidence: String,
@@ -322,9 +352,10 @@ pub fn diagnose(
     progress("simulating the nominal model");
     let ev0 = al.evaluator(nominal.clone());
     let uncalibrated = ev0.run_spec(&nominal, Vec::new())?;
-    let (base_spec, calibration, calibrated) = if opts.calibrate {
-        progress("calibrating acquisition delay, mesh stiffness scale and damping");
-        calibrate::calibrate(&ev0, &uncalibrated)?
+    let (base_spec, mut calibration, calibrated) = if opts.calibrate {
+        progress("calibrating the acquisition delay");
+        let (spec, delay, run) = calibrate::calibrate_delay(&ev0, &uncalibrated)?;
+        (spec, vec![delay], run)
     } else {
         (nominal.clone(), Vec::new(), uncalibrated.clone())
     };
@@ -333,31 +364,53 @@ pub fn diagnose(
         ..ev0
     };
     let mut base = calibrated.clone();
+    let mut before_spec = base_spec.clone();
+    let mut before_run = calibrated.clone();
     let mismatches = locate::locate(rec_sync, &base.sync);
     let mut findings: Vec<Finding> = Vec::new();
     let mut kept: Vec<Effect> = Vec::new();
     let mut tried: Vec<CandidateScore> = Vec::new();
-    for round in 0..MAX_EFFECTS {
+    let mut stiffness_open = opts.calibrate;
+    // One round more than effects: the one where stiffness and damping are taken.
+    for round in 0..=MAX_EFFECTS {
+        if findings.len() == MAX_EFFECTS {
+            break;
+        }
         let located = locate::locate(rec_sync, &base.sync);
-        let candidates = hypothesise(&located, &kept, rec);
+        let candidates = if opts.all_candidates && round == 0 {
+            every_candidate()
+        } else {
+            hypothesise(&located, &kept, rec)
+        };
         if candidates.is_empty() {
             break;
         }
         progress(&format!(
-            "round {}: fitting {} candidates ({})",
+            "round {}: fitting {} candidates ({}){}",
             round + 1,
             candidates.len(),
-            candidates.iter().map(|c| c.0.name()).collect::<Vec<_>>().join(", ")
+            candidates.iter().map(|c| c.0.name()).collect::<Vec<_>>().join(", "),
+            if stiffness_open {
+                " and the mesh stiffness and damping"
+            } else {
+                ""
+            }
         ));
-        let fitted: Vec<(CandidateKind, String, Result<Evaluated, DiagnoseError>)> = candidates
-            .into_par_iter()
-            .map(|(kind, evidence)| {
-                // Fitted on half A; then one run over the whole recording to judge it on half B.
-                let r = fit::fit_candidate(&ev, &base, kind).and_then(|e| ev.run_full(e.effects));
-                (kind, evidence, r)
-            })
-            .collect();
-        let mut best: Option<(f64, String, Evaluated)> = None;
+        let base_fit = ev.run(Vec::new())?;
+        let (fitted, recalibrated) = rayon::join(
+            || -> Vec<(CandidateKind, String, Result<Evaluated, DiagnoseError>)> {
+                candidates
+                    .into_par_iter()
+                    .map(|(kind, evidence)| {
+                        // Fitted on half A; then one run over the whole recording to judge it on half B.
+                        let r = fit::fit_candidate(&ev, &base, &base_fit, kind).and_then(|e| ev.run_full(e.effects));
+                        (kind, evidence, r)
+                    })
+                    .collect()
+            },
+            || stiffness_open.then(|| calibrate::stiffness_and_damping(&ev, &base)),
+        );
+        let mut best: Option<(f64, String, Evaluated, CandidateKind)> = None;
         for (kind, evidence, r) in fitted {
             let e = r?;
             let gain = base.j[2] - e.j[2];
@@ -368,17 +421,44 @@ pub fn diagnose(
                 fit_gain: base.j[1] - e.j[1],
                 held_out_gain: gain,
             });
-            if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| gain > b.0) {
-                best = Some((gain, evidence, e));
+            // Ranked by the held-out gain over its own threshold.
+            let margin = gain / keep_gain(kind);
+            if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| margin > b.0 / keep_gain(b.3)) {
+                best = Some((gain, evidence, e, kind));
             }
         }
-        let Some((gain, evidence, e)) = best.filter(|b| b.0 > KEEP_GAIN) else {
+        if let Some(r) = recalibrated {
+            let (spec, cal, run) = r?;
+            let gain = base.j[2] - run.j[2];
+            tried.push(CandidateScore {
+                round: round + 1,
+                effect: None,
+                kind: "calibration: mesh_stiffness_scale, mesh_damping_ratio",
+                fit_gain: base.j[1] - run.j[1],
+                held_out_gain: gain,
+            });
+            if !cal.is_empty() && best.as_ref().is_none_or(|b| gain >= b.0) {
+                // Stiffness and damping explain it better than any effect: the
+                // model was off, not short of physics. Taken once, before the
+                // effects found so far are judged again.
+                stiffness_open = false;
+                calibration.extend(cal);
+                if kept.is_empty() {
+                    before_spec = spec.clone();
+                    before_run = run.clone();
+                }
+                ev.base = spec;
+                base = run;
+                continue;
+            }
+        }
+        let Some((gain, evidence, e, kind)) = best.filter(|b| b.0 > keep_gain(b.3)) else {
             break;
         };
         let Some(effect) = e.effects.last().cloned() else { break };
         findings.push(Finding {
             effect: effect.clone(),
-            confidence: gain / (gain + CONFIDENCE_HALF_GAIN),
+            confidence: gain / (gain + keep_gain(kind)),
             evidence,
             fit_before: objective::fit_metric(rec_sync, &base.sync),
             fit_after: objective::fit_metric(rec_sync, &e.sync),
@@ -393,10 +473,10 @@ pub fn diagnose(
     }
     findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
     progress("simulating the calibrated nominal and the updated model");
-    let (before_sim, final_sim) = rayon::join(|| base_spec.simulate(n, fs), || ev.base.simulate(n, fs));
+    let (before_sim, final_sim) = rayon::join(|| before_spec.simulate(n, fs), || ev.base.simulate(n, fs));
     let (before_sim, final_sim) = (before_sim?, final_sim?);
     let fit = [
-        objective::fit_metric(rec_sync, &calibrated.sync),
+        objective::fit_metric(rec_sync, &before_run.sync),
         objective::fit_metric(rec_sync, &base.sync),
     ];
     Ok(Diagnosis {
@@ -407,11 +487,38 @@ pub fn diagnose(
         fit,
         fit_uncalibrated: objective::fit_metric(rec_sync, &uncalibrated.sync),
         recording: rec_sync.clone(),
-        models: [calibrated.sync, base.sync],
+        models: [before_run.sync, base.sync],
         signals: [before_sim, final_sim],
         channels: al.channels.iter().map(|c| c.0.clone()).collect(),
         sample_rate_hz: fs,
     })
+}
+
+/// Every fittable candidate (for [`DiagnoseOptions::all_candidates`]).
+fn every_candidate() -> Vec<(CandidateKind, String)> {
+    let mut out = Vec::new();
+    for s in Shaft::BOTH {
+        for k in [
+            CandidateKind::Eccentricity(s),
+            CandidateKind::Unbalance(s),
+            CandidateKind::Crack(s),
+            CandidateKind::Pitting(s),
+            CandidateKind::Breakage(s),
+            CandidateKind::Support(s),
+            CandidateKind::Profile(s),
+        ] {
+            out.push((k, "fitted without a located mismatch (all candidates)".to_string()));
+        }
+    }
+    out.push((
+        CandidateKind::Housing,
+        "fitted without a located mismatch (all candidates)".into(),
+    ));
+    out.push((
+        CandidateKind::Friction,
+        "fitted without a located mismatch (all candidates)".into(),
+    ));
+    out
 }
 
 /// The catalogue effects whose signatures match the located families, with the evidence.

@@ -33,6 +33,11 @@ pub const ORDER_BAND_FRACTION: f64 = 0.45;
 /// model is only judged where its physics can hold.
 pub const DEFAULT_BAND_HZ: f64 = 6000.0;
 
+/// Time a fit-half run goes on past its last analysed pulse, s: ten times the
+/// decimation filter's half length at rig A's rate (1 ms), so that the fit
+/// half's runs see its revolutions as the whole recording's run does.
+pub const FIT_END_MARGIN_S: f64 = 0.01;
+
 /// Which part of the recording.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Half {
@@ -101,6 +106,9 @@ pub struct ShaftClock {
     pub band_hz: f64,
     /// Revolutions analysed per shaft (None: all whole ones).
     pub limit: Option<[usize; 2]>,
+    /// Pinion angle (revolutions from the first pulse) at each sample; NaN
+    /// outside the pulses.
+    pub pinion_revs: Vec<f64>,
 }
 
 impl ShaftClock {
@@ -138,6 +146,7 @@ impl ShaftClock {
             let f = u - i as f64;
             gear.push(grid.time_s[i] * (1.0 - f) + grid.time_s[i + 1] * f);
         }
+        let pinion_revs = sample_angles(&grid.time_s, PINION_SAMPLES_PER_REV, sample_rate_hz, samples);
         if gear.len() < 5 {
             return Err(DiagnoseError::Input(format!(
                 "the recording covers {} gear revolutions: at least 4 are needed",
@@ -151,6 +160,7 @@ impl ShaftClock {
             sample_rate_hz,
             band_hz: ORDER_BAND_FRACTION * sample_rate_hz,
             limit: None,
+            pinion_revs,
         })
     }
 
@@ -172,8 +182,11 @@ impl ShaftClock {
         let end = self.pinion_pulses_s[rp].max(self.gear_pulses_s[rg]);
         let keep = (self.pinion_pulses_s.iter().take_while(|t| **t <= end).count() + 1).min(self.pinion_pulses_s.len());
         let pulses = self.pinion_pulses_s[..keep].to_vec();
-        // Samples a little past the last pulse keep the cubic interpolation inside the signal.
-        let n = (((pulses[keep - 1] * self.sample_rate_hz).ceil() as usize) + 4).min(samples);
+        // Run on past the last pulse, so that neither the cubic interpolation
+        // nor the end of the decimation filter (mirrored ends, 27 samples at
+        // 8× oversampling) reaches an analysed revolution.
+        let margin = (FIT_END_MARGIN_S * self.sample_rate_hz).ceil() as usize;
+        let n = (((pulses[keep - 1] * self.sample_rate_hz).ceil() as usize) + margin).min(samples);
         let mut c = ShaftClock::new(pulses, self.teeth, self.sample_rate_hz, n)?.with_band(self.band_hz);
         c.limit = Some([rp, rg]);
         Ok((c, n))
@@ -192,38 +205,76 @@ impl ShaftClock {
         (s.ceil() as usize).next_power_of_two()
     }
 
+    /// The order sets (all, A, B) of `x` on one shaft (0 pinion, 1 gear).
+    fn shaft_sets(&self, x: &[f64], shaft: usize) -> Result<[OrderSet; 3], DiagnoseError> {
+        let hz = self.shaft_hz();
+        let (pulses, spr) = if shaft == 0 {
+            (&self.pinion_pulses_s, PINION_SAMPLES_PER_REV)
+        } else {
+            (&self.gear_pulses_s, self.gear_samples_per_rev())
+        };
+        let top = ((self.band_hz / hz[shaft]).floor() as usize).min(spr / 2 - 1);
+        let ang = angular_resample(
+            x,
+            self.sample_rate_hz,
+            pulses,
+            1,
+            spr,
+            AngleInterpolation::MonotoneCubic,
+        )?;
+        let mut a = ang.samples;
+        if let Some(l) = self.limit {
+            a.truncate(l[shaft] * spr);
+        }
+        Ok(order_sets(&a, spr, top))
+    }
+
+    /// `x` less the part synchronous with `shaft` that `set` holds (its order
+    /// lines 1..=K put back on the time axis at the shaft's angle).
+    fn deflated(&self, x: &[f64], set: &OrderSet, shaft: usize) -> Vec<f64> {
+        let per_pinion_rev = if shaft == 0 {
+            1.0
+        } else {
+            self.teeth[0] as f64 / self.teeth[1] as f64
+        };
+        x.iter()
+            .zip(&self.pinion_revs)
+            .map(|(&v, &revs)| {
+                if !revs.is_finite() {
+                    return v;
+                }
+                let theta = std::f64::consts::TAU * revs * per_pinion_rev;
+                let step = Complex64::from_polar(1.0, theta);
+                let mut turn = step;
+                let mut sum = 0.0;
+                for c in set.coef.iter().skip(1) {
+                    sum += (c * turn).re;
+                    turn *= step;
+                }
+                v - sum
+            })
+            .collect()
+    }
+
     /// The synchronous picture of `channels` (name, samples).
+    ///
+    /// Each shaft's TSA is taken of the signal less the other shaft's
+    /// synchronous part (the gear's of the signal less the pinion's TSA, then
+    /// the pinion's of the signal less that gear TSA): a TSA passes what is
+    /// synchronous with the other shaft only partly, as leakage into its
+    /// neighbouring orders that depends on the number of revolutions averaged,
+    /// and a fault of one gear must not leave a signature in the other's
+    /// lines (McFadden 1987's residual; Randall, *Vibration-based Condition
+    /// Monitoring*, 2011, §5.2.3). The mesh harmonics, synchronous with both,
+    /// stay in the pinion's TSA and leave the gear's.
     pub fn analyse(&self, channels: &[(String, Vec<f64>)]) -> Result<SyncSpectra, DiagnoseError> {
         let hz = self.shaft_hz();
         let mut sets = Vec::new();
         for (_, x) in channels {
-            let mut per_shaft = Vec::new();
-            for (s, (pulses, spr)) in [
-                (&self.pinion_pulses_s, PINION_SAMPLES_PER_REV),
-                (&self.gear_pulses_s, self.gear_samples_per_rev()),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                let top = ((self.band_hz / hz[s]).floor() as usize).min(spr / 2 - 1);
-                let ang = angular_resample(
-                    x,
-                    self.sample_rate_hz,
-                    pulses,
-                    1,
-                    spr,
-                    AngleInterpolation::MonotoneCubic,
-                )?;
-                let mut a = ang.samples;
-                if let Some(l) = self.limit {
-                    a.truncate(l[s] * spr);
-                }
-                per_shaft.push(order_sets(&a, spr, top));
-            }
-            let [p, g]: [[OrderSet; 3]; 2] = per_shaft
-                .try_into()
-                .map_err(|_| DiagnoseError::Input("internal: two shafts expected".into()))?;
-            sets.push([p, g]);
+            let first = self.shaft_sets(x, 0)?;
+            let gear = self.shaft_sets(&self.deflated(x, &first[0], 0), 1)?;
+            let pinion = self.shaft_sets(&self.deflated(x, &gear[0], 1), 0)?;
+            sets.push([pinion, gear]);
         }
         Ok(SyncSpectra {
             channels: channels.iter().map(|(n, _)| n.clone()).collect(),
@@ -232,6 +283,26 @@ impl ShaftClock {
             teeth: self.teeth,
         })
     }
+}
+
+/// The pinion angle (revolutions from the first pulse) at each of `samples`
+/// sample times, from the times `grid_s` of the angle grid (`per_rev` points a
+/// revolution), linear between grid points; NaN outside the grid.
+fn sample_angles(grid_s: &[f64], per_rev: usize, sample_rate_hz: f64, samples: usize) -> Vec<f64> {
+    let mut out = vec![f64::NAN; samples];
+    let mut j = 0usize;
+    for (i, o) in out.iter_mut().enumerate() {
+        let t = i as f64 / sample_rate_hz;
+        while j + 1 < grid_s.len() && grid_s[j + 1] <= t {
+            j += 1;
+        }
+        if j + 1 >= grid_s.len() || t < grid_s[0] {
+            continue;
+        }
+        let f = (t - grid_s[j]) / (grid_s[j + 1] - grid_s[j]).max(1e-300);
+        *o = (j as f64 + f) / per_rev as f64;
+    }
+    out
 }
 
 /// The order sets (all, A, B) of an angle-domain signal.
@@ -287,7 +358,10 @@ fn order_sets(samples: &[f64], spr: usize, top: usize) -> [OrderSet; 3] {
 pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 3]), DiagnoseError> {
     let n = pulses_s.len();
     if n < 6 {
-        return Err(DiagnoseError::Input(format!("{n} tacho pulses: at least 6 are needed")));
+        return Err(DiagnoseError::Input(format!(
+            "{n} tacho pulses ({} pinion revolutions): at least 6 pulses are needed to fit the speed profile",
+            n.saturating_sub(1)
+        )));
     }
     // Scaled time u = t / T keeps the normal equations well conditioned.
     let tmax = pulses_s[n - 1].max(1e-9);

@@ -1,0 +1,277 @@
+//! `geartwin diagnose` end to end on rig A (issue 5 §2, §5), at CI size: the
+//! recordings shipped under `assets/recordings/` (written by lumped18, a model
+//! of higher fidelity than the lumped6 that diagnoses them, with 10 % noise and
+//! a slow speed drift): the 2 s control (`cargo run --release
+//! --no-default-features --example concealed -- assets/recordings 2 ci`) and
+//! the 4 s pinion eccentricity (`… --example concealed -- assets/recordings 4
+//! eccentricity_pinion`); the model tolerance against the measured
+//! lumped6-vs-lumped18 difference; bad inputs.
+//!
+//! The proof on the 4 s concealed-case set is `#[ignore]`d (minutes):
+//! `cargo test --release --no-default-features --test diagnose_rig_a -- --ignored --nocapture`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use geartwin::diagnose::concealed::{cases, clean_run, recording, Case};
+use geartwin::diagnose::objective::MODEL_TOLERANCE;
+use geartwin::diagnose::sync::{Half, ShaftClock};
+use geartwin::diagnose::{diagnose, DiagnoseOptions, Diagnosis, Effect, ModelChoice, ModelSpec, Shaft};
+
+/// The issue's parameter target: key parameters within 20 %.
+const PARAMETER_TOLERANCE: f64 = 0.20;
+/// The issue's bar for a control: no finding above confidence 0.5.
+const CONTROL_CONFIDENCE: f64 = 0.5;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_geartwin"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("geartwin-diag-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn run_cli(recording: &Path, out: &Path) -> serde_json::Value {
+    let o = bin()
+        .args(["diagnose", "scenes/rig_a.urdf"])
+        .arg(recording)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["report.json", "before.csv", "after.csv", "report.html"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn control_recording_has_no_finding_above_one_half() {
+    let out = tmp("control");
+    let r = run_cli(Path::new("assets/recordings/rig_a_control_2s.csv.gz"), &out);
+    for f in r["findings"].as_array().unwrap() {
+        let c = f["confidence"].as_f64().unwrap();
+        assert!(c < CONTROL_CONFIDENCE, "control finding {f}");
+    }
+    assert_eq!(r["verdict"], "no_significant_mismatch");
+    // The acquisition delay is calibrated, never a finding.
+    assert_eq!(r["calibration"][0]["parameter"], "acquisition_delay_s");
+}
+
+#[test]
+fn pinion_eccentricity_is_found_first_with_its_size_within_20_percent() {
+    let truth = cases().into_iter().find(|c| c.name == "eccentricity_pinion").unwrap();
+    let Effect::GearEccentricity { eccentricity_m, .. } = truth.effects[0] else {
+        panic!("the CI case is an eccentricity")
+    };
+    let out = tmp("eccentricity");
+    let r = run_cli(Path::new("assets/recordings/eccentricity_pinion.csv.gz"), &out);
+    let first = &r["findings"][0];
+    assert_eq!(first["effect"], "gear_eccentricity", "{r}");
+    assert_eq!(first["parameters"]["shaft"], "pinion");
+    let um = first["parameters"]["eccentricity_um"].as_f64().unwrap();
+    let err = (um * 1e-6 / eccentricity_m - 1.0).abs();
+    assert!(err < PARAMETER_TOLERANCE, "{um} µm against {} µm", eccentricity_m * 1e6);
+    // One metric for fitting and reporting: the kept effect lowers it.
+    assert!(r["fit"]["after"].as_f64().unwrap() < r["fit"]["before"].as_f64().unwrap());
+}
+
+/// The model tolerance ρ stands on a measurement: lumped6 and lumped18 of
+/// rig A (the generator of the concealed cases), same speed, same clock,
+/// differ on the mesh harmonics below 6 kHz by less than ρ (complex, relative).
+#[test]
+fn lumped6_and_lumped18_mesh_lines_differ_by_less_than_the_model_tolerance() {
+    let fs = 25_600.0;
+    let samples = (2.0 * fs) as usize;
+    let run = |scene: &str, model: ModelChoice| {
+        let rig = geartwin::scene::load(Path::new(scene)).unwrap();
+        let mesh = rig.meshes()[0].spec.name.clone();
+        ModelSpec::nominal(&rig, &mesh, model)
+            .unwrap()
+            .simulate(samples, fs)
+            .unwrap()
+    };
+    let l6 = run("scenes/rig_a.urdf", ModelChoice::Lumped6);
+    let l18 = run("assets/recordings/rig_a_lumped18.urdf", ModelChoice::Lumped18);
+    let pulses: Vec<f64> = l6
+        .tacho
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| **v > 0.5)
+        .map(|(k, _)| k as f64 / fs)
+        .collect();
+    let clock = ShaftClock::new(pulses, [23, 84], fs, samples)
+        .unwrap()
+        .with_band(6000.0);
+    let (a, b) = (
+        clock.analyse(&l6.channels).unwrap(),
+        clock.analyse(&l18.channels).unwrap(),
+    );
+    let ci = a.channels.iter().position(|c| c == "acc_y").unwrap();
+    let (x6, x18) = (a.set(ci, Shaft::Pinion, Half::All), b.set(ci, Shaft::Pinion, Half::All));
+    let mut worst: f64 = 0.0;
+    for k in (23..x6.coef.len()).step_by(23) {
+        worst = worst.max((x6.coef[k] - x18.coef[k]).norm() / x18.coef[k].norm());
+    }
+    assert!(
+        worst < MODEL_TOLERANCE,
+        "lumped6 vs lumped18 mesh lines differ by {worst}"
+    );
+}
+
+/// The stderr of a diagnosis of `recording` that must fail.
+fn failure(recording: &Path, out: &str) -> String {
+    let o = bin()
+        .args(["diagnose", "scenes/rig_a.urdf"])
+        .arg(recording)
+        .arg("--out")
+        .arg(tmp(out))
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn bad_inputs_give_errors_that_name_the_file() {
+    let missing = tmp("no_such_recording.csv.gz");
+    let err = failure(&missing, "bad1");
+    assert!(err.contains("no_such_recording"), "{err}");
+
+    // A recording too short to average: 0.1 s is 3 pinion revolutions.
+    let rec = geartwin::record::read(Path::new("assets/recordings/rig_a_control_2s.csv.gz")).unwrap();
+    let mut short = geartwin::record::Recording::new(rec.sample_rate_hz, rec.operating_point.clone()).unwrap();
+    for c in &rec.channels {
+        short
+            .push_channel(c.name.clone(), c.meta.clone(), c.samples[..2560].to_vec())
+            .unwrap();
+    }
+    let path = tmp("too_short.csv");
+    geartwin::record::write(&short, &path).unwrap();
+    let err = failure(&path, "bad2");
+    assert!(
+        err.contains("too_short.csv") && err.contains("pinion revolutions"),
+        "{err}"
+    );
+
+    // A recording whose channels the scene's probes do not give.
+    let mut renamed = geartwin::record::Recording::new(rec.sample_rate_hz, rec.operating_point.clone()).unwrap();
+    for c in &rec.channels {
+        let name = if c.meta.is_tacho() {
+            c.name.clone()
+        } else {
+            format!("{}_other", c.name)
+        };
+        renamed.push_channel(name, c.meta.clone(), c.samples.clone()).unwrap();
+    }
+    let path = tmp("other_channels.csv");
+    geartwin::record::write(&renamed, &path).unwrap();
+    let err = failure(&path, "bad3");
+    assert!(err.contains("other_channels.csv") && err.contains("probes"), "{err}");
+}
+
+/// Relative error of the key parameter of `found` against `truth` (same effect
+/// and shaft), or None when they are not the same effect.
+fn parameter_error(truth: &Effect, found: &Effect) -> Option<f64> {
+    use Effect::*;
+    match (truth, found) {
+        (
+            GearEccentricity {
+                shaft: a,
+                eccentricity_m: x,
+                ..
+            },
+            GearEccentricity {
+                shaft: b,
+                eccentricity_m: y,
+                ..
+            },
+        ) if a == b => Some(y / x - 1.0),
+        (
+            ToothCrack {
+                shaft: a,
+                tooth: t,
+                depth_m: x,
+            },
+            ToothCrack {
+                shaft: b,
+                tooth: u,
+                depth_m: y,
+            },
+        ) if a == b && t == u => Some(y / x - 1.0),
+        (SupportStiffness { shaft: a, k_n_per_m: x }, SupportStiffness { shaft: b, k_n_per_m: y }) if a == b => {
+            Some(y / x - 1.0)
+        }
+        _ => (truth.name() == found.name() && truth.shaft() == found.shaft()).then_some(f64::NAN),
+    }
+}
+
+fn diagnose_case(rig18: &geartwin::scene::Rig, rig6: &geartwin::scene::Rig, case: &Case) -> (Diagnosis, f64) {
+    let fs = 25_600.0;
+    let clean = clean_run(rig18, case, 4.0, fs).unwrap();
+    let rec = recording(rig18, &clean, case, fs).unwrap();
+    let t = std::time::Instant::now();
+    let d = diagnose(rig6, &rec, &DiagnoseOptions::default(), &|_| {}).unwrap();
+    (d, t.elapsed().as_secs_f64())
+}
+
+/// The concealed-case proof (4 s recordings, issue 5 §5): prints the table and
+/// checks what this branch claims: no finding above 0.5 on the controls;
+/// pinion eccentricity, support stiffness and tooth crack found first with
+/// their key parameter within 20 % and the fit at least halved.
+#[test]
+#[ignore = "minutes: generates and diagnoses the 4 s concealed cases"]
+fn concealed_cases_are_diagnosed() {
+    let rig18 = geartwin::scene::load(Path::new("assets/recordings/rig_a_lumped18.urdf")).unwrap();
+    let rig6 = geartwin::scene::load(Path::new("scenes/rig_a.urdf")).unwrap();
+    let claimed = ["eccentricity_pinion", "support_pinion", "crack_pinion"];
+    let mut failures = Vec::new();
+    println!("| case | true | found first | parameter error | fit before -> after | s |");
+    for case in cases() {
+        let (d, secs) = diagnose_case(&rig18, &rig6, &case);
+        let truth: Vec<String> = case
+            .effects
+            .iter()
+            .map(|e| format!("{} {}", e.name(), serde_json::Value::Object(e.parameters())))
+            .collect();
+        let first = d.findings.first();
+        let err = match (case.effects.first(), first) {
+            (Some(t), Some(f)) => parameter_error(t, &f.effect),
+            _ => None,
+        };
+        println!(
+            "| {} | {} | {} | {} | {:.3} -> {:.3} | {secs:.0} |",
+            case.name,
+            if truth.is_empty() {
+                "none".into()
+            } else {
+                truth.join("; ")
+            },
+            first.map_or("none".into(), |f| format!(
+                "{} {} ({:.2})",
+                f.effect.name(),
+                serde_json::Value::Object(f.effect.parameters()),
+                f.confidence
+            )),
+            err.map_or("-".into(), |e| format!("{:+.0} %", e * 100.0)),
+            d.fit[0],
+            d.fit[1],
+        );
+        if case.effects.is_empty() && d.findings.iter().any(|f| f.confidence >= CONTROL_CONFIDENCE) {
+            failures.push(format!("{}: a finding on a control", case.name));
+        }
+        if claimed.contains(&case.name) {
+            let ok = err.is_some_and(|e| e.abs() < PARAMETER_TOLERANCE) && d.fit[1] <= 0.5 * d.fit[0];
+            if !ok {
+                failures.push(format!(
+                    "{}: not found first within 20 % with the fit halved",
+                    case.name
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
