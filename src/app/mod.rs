@@ -4,6 +4,7 @@
 
 pub mod compare;
 pub mod demo;
+pub mod diagnose;
 pub mod indicators;
 pub mod mesh;
 pub mod simulate;

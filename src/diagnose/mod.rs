@@ -1,0 +1,573 @@
+//! `geartwin diagnose`: find, model and fit the physics a rig's nominal model
+//! leaves out, from a recording of the rig (issue 5 §2; DESIGN.md's picture:
+//! align ► compare ► locate ► hypothesise ► fit ► select ► report).
+//!
+//! 1. **align** ([`sync`]): the tacho's pulses give the speed profile (a
+//!    quartic angle fitted to them: [`sync::fit_speed_profile`]); the nominal
+//!    model runs at the recording's torque and on that speed profile, from the
+//!    same angle at t = 0, so its samples fall at the recording's times;
+//! 2. **compare**: both are order-tracked on the recording's clock and averaged
+//!    per shaft (TSA); the spread of the single revolutions gives the noise
+//!    floor of every order line;
+//! 3. **locate** ([`locate`]): families of order lines (mesh, shaft orders,
+//!    sidebands) per channel and shaft that exceed noise and model tolerance;
+//! 4. **calibrate** ([`calibrate`]): the mesh stiffness scale and mesh damping
+//!    ratio within stated bounds, kept only if the held-out half improves;
+//! 5. **hypothesise**: the catalogue effects ([`effects`]) whose signatures
+//!    match the located families;
+//! 6. **fit** ([`fit`]): each candidate's parameters on half A of the
+//!    revolutions, candidates in parallel (rayon);
+//! 7. **select**: the candidate that lowers the objective most on the held-out
+//!    half B is kept if that gain exceeds [`KEEP_GAIN`]; then again for a
+//!    second and third effect over the updated model;
+//! 8. **report** ([`report`]).
+
+pub mod calibrate;
+pub mod concealed;
+pub mod effects;
+pub mod fit;
+pub mod locate;
+pub mod model;
+pub mod objective;
+pub mod report;
+pub mod sync;
+
+use rayon::prelude::*;
+use thiserror::Error;
+
+pub use effects::{Effect, Shaft, CATALOGUE};
+use fit::{CandidateKind, Evaluated, Evaluator};
+use locate::{Family, Mismatch};
+pub use model::{ModelChoice, ModelSpec, SimSignals};
+use sync::{fit_speed_profile, ShaftClock, SyncSpectra};
+
+use crate::lumped::SpeedSchedule;
+use crate::record::Recording;
+use crate::scene::Rig;
+
+/// Errors of a diagnosis.
+#[derive(Debug, Error)]
+pub enum DiagnoseError {
+    /// The recording cannot be diagnosed (what is missing or wrong).
+    #[error("recording: {0}")]
+    Input(String),
+    /// The model cannot be built or run.
+    #[error("model: {0}")]
+    Model(String),
+    /// A signal-processing step failed.
+    #[error(transparent)]
+    Signal(#[from] crate::signal::SignalError),
+}
+
+/// Held-out gain of J (half B) that an effect acting on the mesh harmonics
+/// alone (support stiffness, housing, profile deviation, friction) must bring
+/// to be kept: 70; [`KEEP_GAIN`] for every other effect.
+///
+/// Noise alone cannot reach either: a p-parameter fit to noise on half A
+/// changes J on half B by −p ± √(2p) on average. What reaches further is the
+/// systematic difference between the diagnosing model and the rig (here
+/// lumped6 against lumped18), the same on both halves; it sits on the mesh
+/// harmonics (where the two models differ by up to 8 %), so the effects that
+/// act there can absorb part of it. Measured with `--all-candidates` (every
+/// fittable effect fitted, located or not) on the two 4 s controls
+/// (`concealed::cases`): the largest held-out gain of a mesh-only effect was 33
+/// (profile deviation of the pinion), of any other 10 (pinion eccentricity);
+/// each threshold is twice its class's largest control gain, rounded up.
+pub const KEEP_GAIN_MESH_ONLY: f64 = 70.0;
+/// Held-out gain an effect with a signature off the mesh harmonics (shaft
+/// orders, sidebands: eccentricity, unbalance, localised tooth faults) must
+/// bring to be kept: 25 (see [`KEEP_GAIN_MESH_ONLY`]); also the bar of the
+/// mesh stiffness and damping calibration.
+pub const KEEP_GAIN: f64 = 25.0;
+
+/// The held-out gain `kind` must bring; a finding's confidence is
+/// g / (g + that gain), one half at the threshold, so the controls' largest
+/// candidate gains map to at most 0.33.
+pub fn keep_gain(kind: CandidateKind) -> f64 {
+    if kind.mesh_only() {
+        KEEP_GAIN_MESH_ONLY
+    } else {
+        KEEP_GAIN
+    }
+}
+/// RMS distance (samples) of the tacho pulses from the fitted smooth speed
+/// profile below which the profile's pulse times are the clock: 1 sample, three
+/// times the 0.29-sample RMS of sample quantisation, and well below the speed
+/// wander a real drive shows within a second (tens of samples).
+pub const SMOOTH_CLOCK_SAMPLES: f64 = 1.0;
+/// Most effects kept.
+pub const MAX_EFFECTS: usize = 3;
+
+/// Options of [`diagnose`].
+#[derive(Debug, Clone)]
+pub struct DiagnoseOptions {
+    /// The model that diagnoses (default lumped6).
+    pub model: ModelChoice,
+    /// The mesh (default: the rig's first).
+    pub mesh: Option<String>,
+    /// Calibrate stiffness scale and damping first (default true).
+    pub calibrate: bool,
+    /// Upper end of the compared band, Hz (default [`sync::DEFAULT_BAND_HZ`]).
+    pub band_hz: f64,
+    /// Fit every fittable catalogue effect in the first round, located or not
+    /// (default false): the null distribution of held-out gains on a control,
+    /// which [`KEEP_GAIN`] must stand above.
+    pub all_candidates: bool,
+}
+
+impl Default for DiagnoseOptions {
+    fn default() -> Self {
+        DiagnoseOptions {
+            model: ModelChoice::Lumped6,
+            mesh: None,
+            calibrate: true,
+            band_hz: sync::DEFAULT_BAND_HZ,
+            all_candidates: false,
+        }
+    }
+}
+
+/// One kept effect.
+#[derive(Debug, Clone)]
+pub struct Finding {
+    /// The effect with its fitted parameters.
+    pub effect: Effect,
+    /// Confidence 0..1 from the held-out gain g: g / (g + [`keep_gain`] of its kind).
+    pub confidence: f64,
+    /// The located mismatches that led to it, in words.
+    pub evidence: String,
+    /// The fit metric ([`objective::fit_metric`]) of the model before adding it.
+    pub fit_before: f64,
+    /// The fit metric after.
+    pub fit_after: f64,
+    /// Held-out gain of J.
+    pub held_out_gain: f64,
+}
+
+/// One fitted candidate, kept or not: the record that shows how far noise and
+/// model error move the gains of candidates that are not in the recording.
+#[derive(Debug, Clone)]
+pub struct CandidateScore {
+    /// Round (1-based).
+    pub round: usize,
+    /// Catalogue name.
+    pub kind: &'static str,
+    /// The fitted effect (None when the fit gave nothing to switch on).
+    pub effect: Option<Effect>,
+    /// Fall of J on the fit half A.
+    pub fit_gain: f64,
+    /// Fall of J on the held-out half B.
+    pub held_out_gain: f64,
+}
+
+/// One calibrated parameter.
+#[derive(Debug, Clone)]
+pub struct Calibrated {
+    /// Parameter name.
+    pub parameter: String,
+    /// Nominal value.
+    pub nominal: f64,
+    /// Fitted value.
+    pub fitted: f64,
+    /// Bounds searched.
+    pub bounds: [f64; 2],
+}
+
+/// The result of a diagnosis.
+#[derive(Debug, Clone)]
+pub struct Diagnosis {
+    /// Mismatches of the (calibrated) nominal model, strongest first.
+    pub mismatches: Vec<Mismatch>,
+    /// Kept effects, most important first.
+    pub findings: Vec<Finding>,
+    /// Calibration of the nominal model.
+    pub calibration: Vec<Calibrated>,
+    /// Every candidate fitted, in every round, with its gains.
+    pub candidates: Vec<CandidateScore>,
+    /// Fit metric ([`objective::fit_metric`]) of the calibrated nominal and of the final model.
+    pub fit: [f64; 2],
+    /// Fit metric of the nominal model before calibration.
+    pub fit_uncalibrated: f64,
+    /// The recording's synchronous picture.
+    pub recording: SyncSpectra,
+    /// The calibrated nominal model's and the final model's.
+    pub models: [SyncSpectra; 2],
+    /// The calibrated nominal and the final model's signals at the recording's times.
+    pub signals: [SimSignals; 2],
+    /// Channel names compared.
+    pub channels: Vec<String>,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+}
+
+impl Diagnosis {
+    /// Whether a finding stands at confidence ≥ 0.5.
+    pub fn missing_physics(&self) -> bool {
+        self.findings.iter().any(|f| f.confidence >= 0.5)
+    }
+}
+
+/// The pinion's pulse times: from the tacho, or from the first mesh line.
+fn pinion_pulses(rec: &Recording, teeth: u32, nominal_hz: f64) -> Result<Vec<f64>, DiagnoseError> {
+    if let Some(t) = rec.tacho(Some("pinion")).or_else(|| rec.tacho(None)) {
+        let ppr = t.meta.pulses_per_rev.unwrap_or(1).max(1) as usize;
+        let all = rec.tacho_pulse_times_s(t);
+        return Ok(all.into_iter().step_by(ppr).collect());
+    }
+    let x = rec
+        .signal_channels()
+        .next()
+        .ok_or_else(|| DiagnoseError::Input("the recording has no signal channel".into()))?;
+    let line = crate::signal::order::MeshLine {
+        teeth: teeth as usize,
+        harmonic: 1,
+        nominal_shaft_hz: nominal_hz,
+        half_band_hz: 0.5 * nominal_hz,
+    };
+    let profile = crate::signal::order::speed_from_mesh_line(&x.samples, rec.sample_rate_hz, &line)?;
+    Ok(profile.pulse_times_s(1))
+}
+
+/// Progress callback: a message per step.
+pub type Progress<'a> = &'a (dyn Fn(&str) + Sync);
+
+/// A recording aligned with the nominal model: the model on the recording's
+/// operating point and speed profile, the shaft clocks (whole recording and
+/// fit half) and the recording's synchronous picture.
+#[derive(Debug, Clone)]
+pub struct Aligned {
+    /// The nominal model at the recording's torque and speed profile.
+    pub nominal: ModelSpec,
+    /// The recording's shaft clock.
+    pub clock: ShaftClock,
+    /// The clock of the fit half (A).
+    pub fit_clock: ShaftClock,
+    /// Samples the fit half's runs span.
+    pub fit_samples: usize,
+    /// The recording's synchronous picture (the channels the scene's probes give).
+    pub rec_sync: SyncSpectra,
+    /// The compared channels (name, samples).
+    pub channels: Vec<(String, Vec<f64>)>,
+    /// Samples of the recording.
+    pub samples: usize,
+    /// Sample rate, Hz.
+    pub sample_rate_hz: f64,
+}
+
+impl Aligned {
+    /// An evaluator of models over `base` against this recording.
+    pub fn evaluator(&self, base: ModelSpec) -> Evaluator<'_> {
+        Evaluator {
+            base,
+            rec: &self.rec_sync,
+            clock: &self.clock,
+            fit_clock: &self.fit_clock,
+            fit_samples: self.fit_samples,
+            samples: self.samples,
+            sample_rate_hz: self.sample_rate_hz,
+        }
+    }
+}
+
+/// Step 1 (align): the tacho's speed profile, the nominal model on it at the
+/// recording's torque, and the recording's synchronous picture.
+pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Aligned, DiagnoseError> {
+    let mesh = match &opts.mesh {
+        Some(m) => m.clone(),
+        None => rig
+            .meshes()
+            .first()
+            .map(|m| m.spec.name.clone())
+            .ok_or_else(|| DiagnoseError::Model(format!("{}: the scene has no mesh", rig.source().display())))?,
+    };
+    let mut nominal = ModelSpec::nominal(rig, &mesh, opts.model)?;
+    let teeth = [nominal.teeth(Shaft::Pinion)?, nominal.teeth(Shaft::Gear)?];
+    let fs = rec.sample_rate_hz;
+    let n = rec.len();
+    let nominal_hz = rec
+        .operating_point
+        .pinion_shaft_hz()
+        .unwrap_or(rig.drive().speed_rad_per_s / std::f64::consts::TAU);
+    let pulses = pinion_pulses(rec, teeth[0], nominal_hz)?;
+    let (omega, phi0, drift) = fit_speed_profile(&pulses)?;
+    let smooth = sync::profile_pulse_times(&pulses, omega, phi0, drift);
+    let rms = (pulses.iter().zip(&smooth).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / pulses.len() as f64).sqrt();
+    // Quantised to the sample, pulses scatter by 1/√12 of a sample about the
+    // true crossings; a profile within one sample of them is the cleaner clock.
+    let clock_pulses = if rms * fs <= SMOOTH_CLOCK_SAMPLES {
+        smooth
+    } else {
+        pulses
+    };
+    let clock = ShaftClock::new(clock_pulses, teeth, fs, n)?.with_band(opts.band_hz);
+    let (fit_clock, fit_samples) = clock.fit_half(n)?;
+    nominal.rig.drive.speed_rad_per_s = omega;
+    nominal.rig.drive.speed_drift_rad_per_s2 = 0.0;
+    if let Some(t) = rec.operating_point.pinion_torque_nm {
+        let ratio = teeth[1] as f64 / teeth[0] as f64;
+        nominal.rig.drive.torque_n_m = t;
+        nominal.rig.drive.load_torque_n_m = t * ratio;
+    }
+    nominal.schedule = SpeedSchedule {
+        angle_at_zero_rad: phi0,
+        drift,
+    };
+    let model_channels: Vec<String> = rig.channels().iter().map(|s| s.to_string()).collect();
+    let channels: Vec<(String, Vec<f64>)> = rec
+        .signal_channels()
+        .filter(|c| model_channels.contains(&c.name))
+        .map(|c| (c.name.clone(), c.samples.clone()))
+        .collect();
+    if channels.is_empty() {
+        return Err(DiagnoseError::Input(format!(
+            "no channel of the recording is one of the scene's probes ({})",
+            model_channels.join(", ")
+        )));
+    }
+    let rec_sync = clock.analyse(&channels)?;
+    Ok(Aligned {
+        nominal,
+        clock,
+        fit_clock,
+        fit_samples,
+        rec_sync,
+        channels,
+        samples: n,
+        sample_rate_hz: fs,
+    })
+}
+
+/// Diagnoses `rec` against the nominal model of `rig`.
+pub fn diagnose(
+    rig: &Rig,
+    rec: &Recording,
+    opts: &DiagnoseOptions,
+    progress: Progress,
+) -> Result<Diagnosis, DiagnoseError> {
+    progress("aligning: tacho, speed profile");
+    let al = align(rig, rec, opts)?;
+    let (n, fs) = (al.samples, al.sample_rate_hz);
+    let nominal = al.nominal.clone();
+    let rec_sync = &al.rec_sync;
+    progress("simulating the nominal model");
+    let ev0 = al.evaluator(nominal.clone());
+    let uncalibrated = ev0.run_spec(&nominal, Vec::new())?;
+    let (base_spec, mut calibration, calibrated) = if opts.calibrate {
+        progress("calibrating the acquisition delay");
+        let (spec, delay, run) = calibrate::calibrate_delay(&ev0, &uncalibrated)?;
+        (spec, vec![delay], run)
+    } else {
+        (nominal.clone(), Vec::new(), uncalibrated.clone())
+    };
+    let mut ev = Evaluator {
+        base: base_spec.clone(),
+        ..ev0
+    };
+    let mut base = calibrated.clone();
+    let mut before_spec = base_spec.clone();
+    let mut before_run = calibrated.clone();
+    let mismatches = locate::locate(rec_sync, &base.sync);
+    let mut findings: Vec<Finding> = Vec::new();
+    let mut kept: Vec<Effect> = Vec::new();
+    let mut tried: Vec<CandidateScore> = Vec::new();
+    let mut stiffness_open = opts.calibrate;
+    // One round more than effects: the one where stiffness and damping are taken.
+    for round in 0..=MAX_EFFECTS {
+        if findings.len() == MAX_EFFECTS {
+            break;
+        }
+        let located = locate::locate(rec_sync, &base.sync);
+        let candidates = if opts.all_candidates && round == 0 {
+            every_candidate()
+        } else {
+            hypothesise(&located, &kept, rec)
+        };
+        if candidates.is_empty() {
+            break;
+        }
+        progress(&format!(
+            "round {}: fitting {} candidates ({}){}",
+            round + 1,
+            candidates.len(),
+            candidates.iter().map(|c| c.0.name()).collect::<Vec<_>>().join(", "),
+            if stiffness_open {
+                " and the mesh stiffness and damping"
+            } else {
+                ""
+            }
+        ));
+        let base_fit = ev.run(Vec::new())?;
+        let (fitted, recalibrated) = rayon::join(
+            || -> Vec<(CandidateKind, String, Result<Evaluated, DiagnoseError>)> {
+                candidates
+                    .into_par_iter()
+                    .map(|(kind, evidence)| {
+                        // Fitted on half A; then one run over the whole recording to judge it on half B.
+                        let r = fit::fit_candidate(&ev, &base, &base_fit, kind).and_then(|e| ev.run_full(e.effects));
+                        (kind, evidence, r)
+                    })
+                    .collect()
+            },
+            || stiffness_open.then(|| calibrate::stiffness_and_damping(&ev, &base)),
+        );
+        let mut best: Option<(f64, String, Evaluated, CandidateKind)> = None;
+        for (kind, evidence, r) in fitted {
+            let e = r?;
+            let gain = base.j[2] - e.j[2];
+            tried.push(CandidateScore {
+                round: round + 1,
+                effect: e.effects.last().cloned(),
+                kind: kind.name(),
+                fit_gain: base.j[1] - e.j[1],
+                held_out_gain: gain,
+            });
+            // Ranked by the held-out gain over its own threshold.
+            let margin = gain / keep_gain(kind);
+            if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| margin > b.0 / keep_gain(b.3)) {
+                best = Some((gain, evidence, e, kind));
+            }
+        }
+        if let Some(r) = recalibrated {
+            let (spec, cal, run) = r?;
+            let gain = base.j[2] - run.j[2];
+            tried.push(CandidateScore {
+                round: round + 1,
+                effect: None,
+                kind: "calibration: mesh_stiffness_scale, mesh_damping_ratio",
+                fit_gain: base.j[1] - run.j[1],
+                held_out_gain: gain,
+            });
+            if !cal.is_empty() && best.as_ref().is_none_or(|b| gain >= b.0) {
+                // Stiffness and damping explain it better than any effect: the
+                // model was off, not short of physics. Taken once, before the
+                // effects found so far are judged again.
+                stiffness_open = false;
+                calibration.extend(cal);
+                if kept.is_empty() {
+                    before_spec = spec.clone();
+                    before_run = run.clone();
+                }
+                ev.base = spec;
+                base = run;
+                continue;
+            }
+        }
+        let Some((gain, evidence, e, kind)) = best.filter(|b| b.0 > keep_gain(b.3)) else {
+            break;
+        };
+        let Some(effect) = e.effects.last().cloned() else { break };
+        findings.push(Finding {
+            effect: effect.clone(),
+            confidence: gain / (gain + keep_gain(kind)),
+            evidence,
+            fit_before: objective::fit_metric(rec_sync, &base.sync),
+            fit_after: objective::fit_metric(rec_sync, &e.sync),
+            held_out_gain: gain,
+        });
+        effect.apply(&mut ev.base)?;
+        kept.push(effect);
+        base = Evaluated {
+            effects: Vec::new(),
+            ..e
+        };
+    }
+    findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
+    progress("simulating the calibrated nominal and the updated model");
+    let (before_sim, final_sim) = rayon::join(|| before_spec.simulate(n, fs), || ev.base.simulate(n, fs));
+    let (before_sim, final_sim) = (before_sim?, final_sim?);
+    let fit = [
+        objective::fit_metric(rec_sync, &before_run.sync),
+        objective::fit_metric(rec_sync, &base.sync),
+    ];
+    Ok(Diagnosis {
+        mismatches,
+        findings,
+        calibration,
+        candidates: tried,
+        fit,
+        fit_uncalibrated: objective::fit_metric(rec_sync, &uncalibrated.sync),
+        recording: rec_sync.clone(),
+        models: [before_run.sync, base.sync],
+        signals: [before_sim, final_sim],
+        channels: al.channels.iter().map(|c| c.0.clone()).collect(),
+        sample_rate_hz: fs,
+    })
+}
+
+/// Every fittable candidate (for [`DiagnoseOptions::all_candidates`]).
+fn every_candidate() -> Vec<(CandidateKind, String)> {
+    let mut out = Vec::new();
+    for s in Shaft::BOTH {
+        for k in [
+            CandidateKind::Eccentricity(s),
+            CandidateKind::Unbalance(s),
+            CandidateKind::Crack(s),
+            CandidateKind::Pitting(s),
+            CandidateKind::Breakage(s),
+            CandidateKind::Support(s),
+            CandidateKind::Profile(s),
+        ] {
+            out.push((k, "fitted without a located mismatch (all candidates)".to_string()));
+        }
+    }
+    out.push((
+        CandidateKind::Housing,
+        "fitted without a located mismatch (all candidates)".into(),
+    ));
+    out.push((
+        CandidateKind::Friction,
+        "fitted without a located mismatch (all candidates)".into(),
+    ));
+    out
+}
+
+/// The catalogue effects whose signatures match the located families, with the evidence.
+fn hypothesise(located: &[Mismatch], kept: &[Effect], rec: &Recording) -> Vec<(CandidateKind, String)> {
+    let mut out: Vec<(CandidateKind, String)> = Vec::new();
+    let mut add = |k: CandidateKind, why: &[&Mismatch]| {
+        let taken = kept.iter().any(|e| {
+            e.name() == k.name()
+                && match k {
+                    CandidateKind::Housing | CandidateKind::Friction => true,
+                    CandidateKind::Eccentricity(s)
+                    | CandidateKind::Unbalance(s)
+                    | CandidateKind::Crack(s)
+                    | CandidateKind::Pitting(s)
+                    | CandidateKind::Breakage(s)
+                    | CandidateKind::Support(s)
+                    | CandidateKind::Profile(s) => e.shaft() == Some(s),
+                }
+        });
+        if !taken && !why.is_empty() && !out.iter().any(|o| o.0 == k) {
+            let text = why.iter().map(|m| locate::describe(m)).collect::<Vec<_>>().join("; ");
+            out.push((k, text));
+        }
+    };
+    let of = |shaft: Option<Shaft>, families: &[Family]| -> Vec<&Mismatch> {
+        located
+            .iter()
+            .filter(|m| shaft.is_none_or(|s| m.shaft == s) && families.contains(&m.family))
+            .collect()
+    };
+    for s in Shaft::BOTH {
+        let local = of(Some(s), &[Family::Sidebands, Family::ShaftLines]);
+        add(CandidateKind::Eccentricity(s), &local);
+        let side = of(Some(s), &[Family::Sidebands]);
+        add(CandidateKind::Crack(s), &side);
+        add(CandidateKind::Pitting(s), &side);
+        add(CandidateKind::Breakage(s), &side);
+        add(CandidateKind::Unbalance(s), &of(Some(s), &[Family::ShaftLines]));
+    }
+    let mesh = of(None, &[Family::Mesh]);
+    add(CandidateKind::Support(Shaft::Pinion), &mesh);
+    add(CandidateKind::Support(Shaft::Gear), &mesh);
+    add(CandidateKind::Housing, &mesh);
+    add(CandidateKind::Profile(Shaft::Pinion), &mesh);
+    let across: Vec<&Mismatch> = mesh
+        .iter()
+        .copied()
+        .filter(|m| rec.channel(&m.channel).and_then(|c| c.meta.axis.as_deref()) == Some("x"))
+        .collect();
+    add(CandidateKind::Friction, &across);
+    out
+}
