@@ -3,12 +3,15 @@
 //! Layers (see DESIGN.md): `scene` loads a rig description into a typed `Rig`;
 //! `gear` is the procedural geometry; `stiffness` the analytic mesh stiffness;
 //! `lumped` and `solve` the lumped-parameter dynamics; `record` and `signal`
-//! recordings and their analysis; `app` the CLI's commands.
+//! recordings and their analysis; `motion` the bodies' poses over a run;
+//! `log` the rerun logger and headless renderer (features `rerun`, `render`);
+//! `app` the CLI's commands.
 
 pub mod app;
 pub mod atomic;
 pub mod contact;
 pub mod gear;
+pub mod log;
 pub mod lumped;
 pub mod motion;
 pub mod plot;

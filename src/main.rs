@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 use geartwin::app::compare::{self, CompareArgs};
 use geartwin::app::indicators::{self, AnalysisOptions, IndicatorsArgs};
 use geartwin::app::mesh::{self as mesh_cmd, MeshArgs, MeshFormat};
+use geartwin::app::render::{self, CameraChoice, RenderArgs};
 use geartwin::app::simulate::{self, ModelKind, SimulateArgs};
 use geartwin::app::tvms::{self, Span, TvmsArgs};
 use geartwin::app::update::{self, UpdateArgs};
@@ -103,6 +104,12 @@ enum Command {
         /// line of action (the lumped models' assumption, for like-for-like comparison).
         #[arg(long)]
         no_corner_contact: bool,
+        /// Write a rerun .rrd file of the run: gear meshes, body motion, probes, TVMS.
+        #[arg(long)]
+        rrd: Option<PathBuf>,
+        /// Render this many frames of the motion into the .rrd (needs --rrd and a graphics adapter).
+        #[arg(long, default_value_t = 0)]
+        frames: usize,
     },
     /// The main job on the shipped rig A: TVMS healthy and cracked, meshes, lumped and
     /// contact simulations, comparisons, all in one folder with an index.html.
@@ -116,6 +123,35 @@ enum Command {
         /// Simulated seconds per model run.
         #[arg(long, default_value_t = 1.0)]
         duration: f64,
+    },
+    /// Headless image of the rig (PNG): gears, shafts, housings; faulty teeth highlighted.
+    Render {
+        /// The scene file.
+        scene: PathBuf,
+        /// Time at which the gears are posed, turning at the scene's speed, s.
+        #[arg(long, default_value_t = 0.0)]
+        time: f64,
+        /// PNG to write.
+        #[arg(long, default_value = "frame.png")]
+        out: PathBuf,
+        /// Camera placement.
+        #[arg(long, value_enum, default_value_t = CameraChoice::Iso)]
+        camera: CameraChoice,
+        /// Eye position x,y,z in m (world frame; a perspective view of the rig's centre).
+        #[arg(long, value_parser = render::parse_point, allow_hyphen_values = true)]
+        eye: Option<[f64; 3]>,
+        /// Point looked at x,y,z in m (default: the rig's centre).
+        #[arg(long, value_parser = render::parse_point, allow_hyphen_values = true)]
+        look_at: Option<[f64; 3]>,
+        /// Image width, pixels.
+        #[arg(long, default_value_t = 1024)]
+        width: u32,
+        /// Image height, pixels.
+        #[arg(long, default_value_t = 768)]
+        height: u32,
+        /// Print a JSON summary (camera, pixel size, adapter, render time).
+        #[arg(long)]
+        json: bool,
     },
     /// Two recordings side by side: indicators, spectral and TSA distances (+ PNG).
     Compare {
@@ -227,6 +263,8 @@ fn main() -> ExitCode {
             with_dte,
             with_mesh_force,
             no_corner_contact,
+            rrd,
+            frames,
         } => simulate::run(&SimulateArgs {
             scene,
             model,
@@ -240,11 +278,34 @@ fn main() -> ExitCode {
             with_dte,
             with_mesh_force,
             corner_contact: !no_corner_contact,
+            rrd,
+            frames,
         }),
         Command::Demo { out, scenes, duration } => geartwin::app::demo::run(&geartwin::app::demo::DemoArgs {
             out,
             scenes: scenes.unwrap_or_else(geartwin::app::demo::default_scenes),
             duration_s: duration,
+        }),
+        Command::Render {
+            scene,
+            time,
+            out,
+            camera,
+            eye,
+            look_at,
+            width,
+            height,
+            json,
+        } => render::run(&RenderArgs {
+            scene,
+            time_s: time,
+            out,
+            camera,
+            eye,
+            look_at,
+            width,
+            height,
+            json,
         }),
         Command::Compare {
             a,

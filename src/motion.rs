@@ -9,6 +9,12 @@
 //! Conventions: positions in metres, rotations as unit quaternions
 //! `[x, y, z, w]` mapping the body frame (the link frame of the URDF, in which
 //! the gear meshes of `gear::mesh` are built) to the world frame.
+//! [`placement`] places the links: rest frames from the URDF joints, and the
+//! poses of a mesh's gears from the lumped models' line-of-action coordinates.
+
+pub mod placement;
+
+pub use placement::{MeshPlacement, PairMotion, PlacementError, PlanarMotion, RigKinematics};
 
 /// Pose of one body: world ← body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,6 +86,31 @@ impl MotionTrace {
     /// Index of body `name` in [`MotionTrace::bodies`].
     pub fn body_index(&self, name: &str) -> Option<usize> {
         self.bodies.iter().position(|b| b == name)
+    }
+
+    /// The trace of a mesh's pinion and gear links (in that order) from the
+    /// lumped models' pair coordinates. The gear turns the other way from the
+    /// pinion, so its teeth pass the mesh in order when numbered clockwise.
+    pub fn from_pair_motion(placement: &MeshPlacement, motion: &[PairMotion]) -> Self {
+        MotionTrace {
+            bodies: vec![placement.pinion.name.clone(), placement.gear.name.clone()],
+            clockwise_numbering: vec![false, true],
+            frames: motion
+                .iter()
+                .map(|m| MotionFrame {
+                    time_s: m.time_s,
+                    poses: placement.poses(m).to_vec(),
+                    contacts: Vec::new(),
+                })
+                .collect(),
+        }
+    }
+
+    /// The frame nearest to `time_s` (None for an empty trace).
+    pub fn frame_at(&self, time_s: f64) -> Option<&MotionFrame> {
+        self.frames
+            .iter()
+            .min_by(|a, b| (a.time_s - time_s).abs().total_cmp(&(b.time_s - time_s).abs()))
     }
 }
 

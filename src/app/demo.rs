@@ -130,6 +130,8 @@ pub fn run(args: &DemoArgs) -> Result<String> {
         with_dte: true,
         with_mesh_force: true,
         corner_contact: true,
+        rrd: None,
+        frames: 0,
     };
     for (scene, model, stem, title) in [
         (

@@ -6,6 +6,7 @@ pub mod compare;
 pub mod demo;
 pub mod indicators;
 pub mod mesh;
+pub mod render;
 pub mod simulate;
 pub mod tvms;
 pub mod update;

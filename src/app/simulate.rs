@@ -10,9 +10,10 @@ use std::time::Duration;
 use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use super::render;
 use crate::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
 use crate::lumped::{
-    lumped12_from_rig, modes, simulate, Lumped18, Lumped6, Lumped8, LumpedModel, SimOptions, Simulation,
+    lumped12_from_rig, modes, simulate_with_motion, Lumped18, Lumped6, Lumped8, LumpedModel, SimOptions, Simulation,
     HOUSING_CHANNELS,
 };
 use crate::plot::{stacked_panels, Panel, Series};
@@ -70,6 +71,10 @@ pub struct SimulateArgs {
     pub with_mesh_force: bool,
     /// Contact model only: tip-corner contact off the line of action (default true).
     pub corner_contact: bool,
+    /// Rerun `.rrd` file of the run: rig, motion, probes, TVMS (`app::render::write_run_rrd`).
+    pub rrd: Option<PathBuf>,
+    /// Frames rendered into the `.rrd` (0: none).
+    pub frames: usize,
 }
 
 /// Runs the command; returns the text to print.
@@ -152,8 +157,10 @@ fn run_model<M: LumpedModel>(model: &M, rig: &Rig, mesh: &str, args: &SimulateAr
     // The model runs at OVERSAMPLE × the output rate and is decimated through an
     // anti-aliasing low-pass, as a DAQ's filter would: sampled directly, mesh
     // harmonics above the Nyquist frequency fold into the band (`signal::resample`).
+    render::check_run_outputs(args.rrd.as_deref(), args.frames)?;
     let opts = SimOptions {
         settle_s: args.settle_s,
+        motion_rate_hz: args.rrd.as_ref().map(|_| render::MOTION_RATE_HZ),
         ..SimOptions::new(args.duration_s, args.sample_rate_hz * OVERSAMPLE as f64)
     };
     let bar = spinner(&format!(
@@ -164,15 +171,38 @@ fn run_model<M: LumpedModel>(model: &M, rig: &Rig, mesh: &str, args: &SimulateAr
         args.settle_s
     ));
     let started = std::time::Instant::now();
-    let sim = simulate(model, &opts).with_context(|| format!("simulating mesh `{mesh}`"))?;
+    let (sim, motion) = simulate_with_motion(model, &opts).with_context(|| format!("simulating mesh `{mesh}`"))?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    report(&sim, rig, args, wall, &mut out)?;
+    let rec = report(&sim, rig, args, wall, &mut out)?;
+    if let Some(path) = &args.rrd {
+        let trace = render::lumped_trace(rig, mesh, &motion)?;
+        write_rrd(rig, &trace, &rec, path, args, &mut out)?;
+    }
     Ok(out)
 }
 
-/// Writes the recording and plot of a finished run and appends the summary to `out`.
-fn report(sim: &Simulation, rig: &Rig, args: &SimulateArgs, wall: f64, out: &mut String) -> Result<()> {
+/// `--rrd`/`--frames`: the run's rerun file, with a line of summary.
+fn write_rrd(
+    rig: &Rig,
+    trace: &crate::motion::MotionTrace,
+    rec: &Recording,
+    path: &std::path::Path,
+    args: &SimulateArgs,
+    out: &mut String,
+) -> Result<()> {
+    let frames = render::FrameOptions {
+        count: args.frames,
+        ..render::FrameOptions::default()
+    };
+    let line = render::write_run_rrd(rig, trace, rec, path, Some(&frames))?;
+    let _ = writeln!(out, "{line}");
+    Ok(())
+}
+
+/// Writes the recording and plot of a finished run, appends the summary to
+/// `out` and returns the recording.
+fn report(sim: &Simulation, rig: &Rig, args: &SimulateArgs, wall: f64, out: &mut String) -> Result<Recording> {
     let rec = to_recording(sim, rig, args)?;
     if let Some(path) = &args.out {
         crate::record::write(&rec, path).with_context(|| format!("cannot write {}", path.display()))?;
@@ -206,7 +236,7 @@ fn report(sim: &Simulation, rig: &Rig, args: &SimulateArgs, wall: f64, out: &mut
     if let Some(path) = &args.out {
         let _ = writeln!(out, "wrote {} (+ sidecar .json)", path.display());
     }
-    Ok(())
+    Ok(rec)
 }
 
 /// `--model contact`: the rapier model with the exact-flank tooth contact.
@@ -224,6 +254,7 @@ fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
             "(--modes: the contact model shares lumped6's linearisation; see --model lumped6 --modes)"
         );
     }
+    render::check_run_outputs(args.rrd.as_deref(), args.frames)?;
     let opts = ContactRunOptions {
         settle_s: args.settle_s,
         ..ContactRunOptions::new(args.duration_s, args.sample_rate_hz * OVERSAMPLE as f64)
@@ -238,7 +269,7 @@ fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
         .with_context(|| format!("simulating mesh `{mesh}` with the contact model"))?;
     bar.finish_and_clear();
     let st = &run.stats;
-    report(&run.simulation, rig, args, st.wall_s, &mut out)?;
+    let rec = report(&run.simulation, rig, args, st.wall_s, &mut out)?;
     let _ = writeln!(
         out,
         "contact model: {} steps of {:.3} µs, {:.2} µs/step ({:.2} in the contact law, {:.2} in rapier); \
@@ -251,6 +282,9 @@ fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
         st.candidates_per_step,
         st.contacts_per_step
     );
+    if let Some(path) = &args.rrd {
+        write_rrd(rig, &run.motion, &rec, path, args, &mut out)?;
+    }
     Ok(out)
 }
 

@@ -35,7 +35,7 @@ pub(crate) use params::positive;
 pub use params::{
     equivalent_mass_kg, rig_a_mesh_spec, GearBody, MeshParams, OperatingPoint, RadialSupport, TorsionalCoupling,
 };
-pub use simulate::{simulate, InitialState, IntegratorChoice, SimOptions, Simulation};
+pub use simulate::{simulate, simulate_with_motion, InitialState, IntegratorChoice, SimOptions, Simulation};
 pub use spatial::{SpatialPair, SpatialParams};
 pub use statics::{static_equilibrium, StaticOptions, StaticSolution};
 
@@ -110,4 +110,37 @@ pub trait LumpedModel: OdeSystem {
     }
     /// Appends the values of `extra_channels` at (t, y) to `out`.
     fn extra_probes(&self, _t: f64, _y: &[f64], _dy: &[f64], _out: &mut Vec<f64>) {}
+    /// The gear pair's in-plane motion at (t, y) in the line-of-action frame,
+    /// for logging and rendering (`motion::MeshPlacement` turns it into world
+    /// poses): x_p, y_p, x_g, y_g as they are, the angles as the nominal
+    /// rotation plus the vibration, Ω t + θ_p and −Ω t R_bp/R_bg + θ_g (rolling
+    /// without deflection keeps R_bp θ_p + R_bg θ_g = 0). Coordinates are found
+    /// by their names (`x_p`, `y_p`, `theta_p`, `x_g`, `y_g`, `theta_g`, which
+    /// every model has); tilts of the spatial models are left out.
+    fn pair_motion(&self, t: f64, y: &[f64]) -> crate::motion::PairMotion {
+        let names = self.dof_names();
+        let q = |name: &str| {
+            names
+                .iter()
+                .position(|n| n == name)
+                .and_then(|i| y.get(i))
+                .copied()
+                .unwrap_or(0.0)
+        };
+        let phi = self.operating().pinion_speed_rad_s * t;
+        let ratio = self.mesh().pinion_base_radius_m / self.mesh().gear_base_radius_m;
+        crate::motion::PairMotion {
+            time_s: t,
+            pinion: crate::motion::PlanarMotion {
+                x_m: q("x_p"),
+                y_m: q("y_p"),
+                angle_rad: phi + q("theta_p"),
+            },
+            gear: crate::motion::PlanarMotion {
+                x_m: q("x_g"),
+                y_m: q("y_g"),
+                angle_rad: -phi * ratio + q("theta_g"),
+            },
+        }
+    }
 }

@@ -15,6 +15,7 @@ use std::f64::consts::TAU;
 
 use super::statics::{static_equilibrium, StaticOptions};
 use super::{LumpedError, LumpedModel, Probes};
+use crate::motion::PairMotion;
 use crate::record::{ChannelMeta, OperatingPoint as RecordOperatingPoint, Recording, TACHO_QUANTITY};
 use crate::solve::{Dopri5, Dopri5Options, Integrator, Rk4, SolveStats};
 
@@ -70,6 +71,9 @@ pub struct SimOptions {
     pub integrator: IntegratorChoice,
     /// Initial state (default: static equilibrium).
     pub initial: InitialState,
+    /// Rate at which [`simulate_with_motion`] captures the gears' motion, Hz;
+    /// every ⌈f_s / rate⌉-th sample is kept (default `None`: no capture).
+    pub motion_rate_hz: Option<f64>,
 }
 
 impl SimOptions {
@@ -81,6 +85,7 @@ impl SimOptions {
             sample_rate_hz,
             integrator: IntegratorChoice::default(),
             initial: InitialState::Static,
+            motion_rate_hz: None,
         }
     }
 }
@@ -122,6 +127,15 @@ fn meta(quantity: &str, unit: &str, axis: Option<&str>) -> ChannelMeta {
 
 /// Runs `model` and samples its probes.
 pub fn simulate<M: LumpedModel>(model: &M, opts: &SimOptions) -> Result<Simulation, LumpedError> {
+    simulate_with_motion(model, opts).map(|(sim, _)| sim)
+}
+
+/// [`simulate`], also returning the gears' motion ([`LumpedModel::pair_motion`])
+/// at the samples `SimOptions::motion_rate_hz` keeps (none without it).
+pub fn simulate_with_motion<M: LumpedModel>(
+    model: &M,
+    opts: &SimOptions,
+) -> Result<(Simulation, Vec<PairMotion>), LumpedError> {
     if !(opts.sample_rate_hz > 0.0 && opts.sample_rate_hz.is_finite()) {
         return Err(LumpedError::Invalid(format!(
             "sample rate must be positive, got {}",
@@ -158,7 +172,12 @@ pub fn simulate<M: LumpedModel>(model: &M, opts: &SimOptions) -> Result<Simulati
     let extra_names = model.extra_channels();
     let mut extra: Vec<f64> = Vec::with_capacity(n * extra_names.len());
     let mut dy = vec![0.0; dim];
-    stats += integrator.sample(model, 0.0, &mut y, opts.sample_rate_hz, n, &mut |_, t, state| {
+    let motion_stride = motion_stride(opts)?;
+    let mut motion = Vec::with_capacity(motion_stride.map_or(0, |s| n / s + 1));
+    stats += integrator.sample(model, 0.0, &mut y, opts.sample_rate_hz, n, &mut |k, t, state| {
+        if motion_stride.is_some_and(|s| k % s == 0) {
+            motion.push(model.pair_motion(t, state));
+        }
         model.rhs(t, state, &mut dy);
         probes.push(model.probes(t, state, &dy));
         model.extra_probes(t, state, &dy, &mut extra);
@@ -170,11 +189,25 @@ pub fn simulate<M: LumpedModel>(model: &M, opts: &SimOptions) -> Result<Simulati
         let samples = extra.iter().skip(c).step_by(m.max(1)).copied().collect();
         recording.push_channel(name.as_str(), meta(quantity, unit, None), samples)?;
     }
-    Ok(Simulation {
-        recording,
-        final_state: y,
-        stats,
-    })
+    Ok((
+        Simulation {
+            recording,
+            final_state: y,
+            stats,
+        },
+        motion,
+    ))
+}
+
+/// Samples between two motion captures, ⌈f_s / rate⌉ (None: no capture).
+fn motion_stride(opts: &SimOptions) -> Result<Option<usize>, LumpedError> {
+    match opts.motion_rate_hz {
+        None => Ok(None),
+        Some(r) if r > 0.0 && r.is_finite() => Ok(Some((opts.sample_rate_hz / r).ceil().max(1.0) as usize)),
+        Some(r) => Err(LumpedError::Invalid(format!(
+            "motion capture rate must be positive, got {r}"
+        ))),
+    }
 }
 
 /// The standard channels of a simulated run (`acc_x`, `acc_y`, `dte`,
