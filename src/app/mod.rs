@@ -7,6 +7,7 @@ pub mod demo;
 pub mod diagnose;
 pub mod indicators;
 pub mod mesh;
+pub mod render;
 pub mod simulate;
 pub mod tvms;
 pub mod update;
