@@ -35,10 +35,6 @@ if ! "$VENV/bin/python" -c "import rerun, sys; sys.exit(rerun.__version__ != '$R
   "$VENV/bin/rerun" analytics disable >/dev/null 2>&1 || true
 fi
 
-if [ "${1:-}" = "--no-build" ]; then
-  exit 0
-fi
-
 if ! command -v cargo >/dev/null 2>&1; then
   [ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
 fi
