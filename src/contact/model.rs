@@ -37,6 +37,10 @@ use crate::lumped::{Lumped6, StiffnessSource};
 use crate::scene::Rig;
 use crate::stiffness::{MeshStiffness, TvmsOptions};
 
+/// Roll-length margin of the closed-form pair selection, m: beyond the active
+/// profile by more than the corner contact reaches (~0.4 mm at rig A's load).
+pub(crate) const KINEMATIC_MARGIN_M: f64 = 2e-3;
+
 /// Velocity scale of the friction regularisation v₀, m/s.
 const FRICTION_REGULARISATION_M_PER_S: f64 = 1e-3;
 
@@ -339,8 +343,8 @@ impl ContactModel {
                 ..PairState::default()
             };
             let (tp, tg) = self.toothing_poses(&s);
-            self.flanks.facing_pairs(&tp, &tg, 2e-3, &mut drive);
-            self.flanks.facing_coast_pairs(&tp, &tg, 2e-3, &mut coast);
+            self.flanks.facing_pairs(&tp, &tg, KINEMATIC_MARGIN_M, &mut drive);
+            self.flanks.facing_coast_pairs(&tp, &tg, KINEMATIC_MARGIN_M, &mut coast);
             out.pinion = [0.0; 3];
             out.gear = [0.0; 3];
             out.mesh_force_n = 0.0;

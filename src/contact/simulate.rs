@@ -13,17 +13,13 @@
 
 use std::time::Instant;
 
-use super::model::{CandidateSource, ContactModel, PairForces, PairState};
+use super::model::{CandidateSource, ContactModel, PairForces, PairState, KINEMATIC_MARGIN_M};
 use super::world::ContactWorld;
 use super::ContactError;
 use crate::lumped::simulate::probe_recording;
 use crate::lumped::{static_equilibrium, Probes, Simulation, StaticOptions};
 use crate::motion::{BodyPose, ContactSample, MotionFrame, MotionTrace};
 use crate::solve::SolveStats;
-
-/// Roll-length margin of the closed-form pair selection, m: beyond the active
-/// profile by more than the corner contact reaches (~0.4 mm at rig A's load).
-const KINEMATIC_MARGIN_M: f64 = 2e-3;
 
 /// Options of a contact run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -175,13 +171,13 @@ pub fn simulate_contact(
             state = world.state();
         }
         let tf = Instant::now();
-        let (p, g) = model.toothing_poses(&state);
         match model.options.candidates {
             CandidateSource::Rapier => {
                 world.candidates(&mut drive);
                 coast.clone_from(&drive);
             }
             CandidateSource::Kinematic => {
+                let (p, g) = model.toothing_poses(&state);
                 model.flanks.facing_pairs(&p, &g, KINEMATIC_MARGIN_M, &mut drive);
                 model.flanks.facing_coast_pairs(&p, &g, KINEMATIC_MARGIN_M, &mut coast);
             }
