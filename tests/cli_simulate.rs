@@ -8,6 +8,11 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_geartwin"))
 }
 
+/// Runs `geartwin simulate ARGS --out OUT`.
+fn simulate_to(args: &[&str], out: &std::path::Path) -> std::process::Output {
+    bin().arg("simulate").args(args).arg("--out").arg(out).output().unwrap()
+}
+
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("geartwin-sim-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -17,20 +22,17 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn rig_a_recording_reads_back_with_the_sheets_channels() {
     let csv = tmp("rig_a.csv");
-    let out = bin()
-        .args([
-            "simulate",
+    let out = simulate_to(
+        &[
             "scenes/rig_a.urdf",
             "--duration",
             "0.2",
             "--settle",
             "0.05",
             "--with-dte",
-            "--out",
-        ])
-        .arg(&csv)
-        .output()
-        .unwrap();
+        ],
+        &csv,
+    );
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let rec = geartwin::record::read(&csv).unwrap();
     // Rig A sheet: 25.6 kHz, channels acc_x, acc_y, tacho (+ dte asked for).
@@ -104,22 +106,17 @@ fn contact_model_writes_the_same_recording_as_the_lumped_models() {
     // Issue 4: `--model contact` gives the same probes and files. 0.05 s after
     // 0.02 s of settling: 1280 samples at 25.6 kHz, the sheet's channels.
     let csv = tmp("rig_a_contact.csv");
-    let out = bin()
-        .args([
-            "simulate",
-            "scenes/rig_a.urdf",
-            "--model",
-            "contact",
-            "--duration",
-            "0.05",
-            "--settle",
-            "0.02",
-            "--with-dte",
-            "--out",
-        ])
-        .arg(&csv)
-        .output()
-        .unwrap();
+    let args = [
+        "scenes/rig_a.urdf",
+        "--model",
+        "contact",
+        "--duration",
+        "0.05",
+        "--settle",
+        "0.02",
+        "--with-dte",
+    ];
+    let out = simulate_to(&args, &csv);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("µs/step"), "{text}");
