@@ -124,6 +124,9 @@ enum Command {
         /// Simulated seconds per model run.
         #[arg(long, default_value_t = 1.0)]
         duration: f64,
+        /// Recording to diagnose (default: assets/recordings/eccentricity_pinion.csv.gz beside the scenes).
+        #[arg(long)]
+        recording: Option<PathBuf>,
     },
     /// Headless image of the rig (PNG): gears, shafts, housings; faulty teeth highlighted.
     Render {
@@ -240,6 +243,14 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Mesa's Vulkan driver (lavapipe) tries a Wayland connection when wgpu
+    // creates its instance, and libwayland prints "error: XDG_RUNTIME_DIR is
+    // invalid or not set" on a headless machine that has none — harmless, but
+    // it reads like a failure. Set here, before any thread exists.
+    #[cfg(feature = "render")]
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Tvms {
@@ -305,10 +316,16 @@ fn main() -> ExitCode {
             rrd,
             frames,
         }),
-        Command::Demo { out, scenes, duration } => geartwin::app::demo::run(&geartwin::app::demo::DemoArgs {
+        Command::Demo {
+            out,
+            scenes,
+            duration,
+            recording,
+        } => geartwin::app::demo::run(&geartwin::app::demo::DemoArgs {
             out,
             scenes: scenes.unwrap_or_else(geartwin::app::demo::default_scenes),
             duration_s: duration,
+            recording,
         }),
         Command::Render {
             scene,

@@ -7,7 +7,16 @@ use std::process::Command;
 fn demo_writes_every_output_and_an_index_that_links_them() {
     let dir = std::env::temp_dir().join(format!("geartwin-demo-{}", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_geartwin"))
-        .args(["demo", "--duration", "0.1", "--out"])
+        // The 2 s control recording keeps the diagnosis step to seconds; the
+        // default (the 4 s eccentricity case) is diagnosed in tests/diagnose_rig_a.rs.
+        .args([
+            "demo",
+            "--duration",
+            "0.1",
+            "--recording",
+            "assets/recordings/rig_a_control_2s.csv.gz",
+            "--out",
+        ])
         .arg(&dir)
         .output()
         .unwrap();
@@ -24,10 +33,20 @@ fn demo_writes_every_output_and_an_index_that_links_them() {
         assert!(len > 0, "index links {target}, which is missing or empty");
         links += 1;
     }
-    // 2 TVMS (CSV + PNG), 2 meshes, 3 runs (CSV + PNG), 2 comparisons.
-    assert!(links >= 14, "{links} links");
+    // 2 TVMS (CSV + PNG), 2 meshes, 3 runs (CSV + PNG), 2 comparisons, the
+    // diagnosis (HTML, JSON, two CSV); the .rrd and the rendered frame with the
+    // features that make them.
+    let with_rrd = usize::from(cfg!(feature = "rerun"));
+    let with_images = usize::from(cfg!(feature = "render"));
+    assert!(links >= 18 + with_rrd + with_images, "{links} links");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("diagnosis/report.json")).unwrap()).unwrap();
+    assert_eq!(report["verdict"], "no_significant_mismatch", "the control: {report}");
+    assert_eq!(index.contains("rig_a_contact.rrd"), with_rrd == 1);
+    assert_eq!(index.contains("rig_a_cracked_frame.png"), with_images == 1);
+    let total = 9 + with_images;
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("[8/8]"), "progress: {err}");
+    assert!(err.contains(&format!("[{total}/{total}]")), "progress: {err}");
 }
 
 #[test]

@@ -6,11 +6,18 @@
 //!    `rig_a_cracked` (CSV + PNG);
 //! 2. the 3-D meshes of the cracked rig's gears (STL + OBJ);
 //! 3. the 6-DOF lumped model of both (1 s at 25.6 kHz, CSV + PNG);
-//! 4. the contact model of the healthy rig (1 s);
-//! 5. the comparisons lumped vs contact and healthy vs cracked (text + PNG).
+//! 4. the contact model of the healthy rig (1 s), logged to a rerun `.rrd`
+//!    (meshes, motion, contacts, probes, TVMS, rendered frames);
+//! 5. the comparisons lumped vs contact and healthy vs cracked (text + PNG);
+//! 6. a headless rendering of the cracked rig (PNG);
+//! 7. the diagnosis of a shipped concealed-effect recording
+//!    (`assets/recordings/eccentricity_pinion`: a 3 µm pinion run-out under
+//!    10 % noise) against the nominal scene.
 //!
 //! Then the index. A step that fails stops the demo with its error; the index
-//! is written last, so a folder with an `index.html` holds a whole run.
+//! is written last, so a folder with an `index.html` holds a whole run. A
+//! geartwin built without the `rerun` or `render` feature says so in the index
+//! and leaves out the `.rrd` or the images.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -19,8 +26,10 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 
 use super::compare::{self, CompareArgs};
+use super::diagnose::{self, DiagnoseArgs};
 use super::indicators::AnalysisOptions;
 use super::mesh::{self, MeshArgs, MeshFormat};
+use super::render::{self, CameraChoice, RenderArgs};
 use super::simulate::{self, ModelKind, SimulateArgs};
 use super::tvms::{self, Span, TvmsArgs};
 use crate::gear::mesh::MeshOptions;
@@ -35,6 +44,9 @@ pub struct DemoArgs {
     pub scenes: PathBuf,
     /// Simulated seconds per model run (default 1).
     pub duration_s: f64,
+    /// The recording to diagnose (default: the shipped
+    /// `assets/recordings/eccentricity_pinion.csv.gz` beside the scenes).
+    pub recording: Option<PathBuf>,
 }
 
 /// One finished step: its title, what it printed and the files it wrote.
@@ -55,9 +67,17 @@ pub fn default_scenes() -> PathBuf {
     }
 }
 
+/// The shipped concealed-effect recording the demo diagnoses: the one under
+/// `assets/recordings/` beside the scenes folder.
+fn default_recording(scenes: &Path) -> PathBuf {
+    scenes
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join("assets/recordings/eccentricity_pinion.csv.gz")
+}
+
 /// Runs the demo; returns the summary to print.
 pub fn run(args: &DemoArgs) -> Result<String> {
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let healthy = args.scenes.join("rig_a.urdf");
     let cracked = args.scenes.join("rig_a_cracked.urdf");
     for s in [&healthy, &cracked] {
@@ -68,8 +88,20 @@ pub fn run(args: &DemoArgs) -> Result<String> {
             );
         }
     }
+    let recording = args
+        .recording
+        .clone()
+        .unwrap_or_else(|| default_recording(&args.scenes));
+    if !recording.is_file() {
+        anyhow::bail!(
+            "{}: the demo diagnoses this shipped recording (use --recording FILE)",
+            recording.display()
+        );
+    }
+    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let out = |name: &str| args.out.join(name);
-    let total = 8;
+    let (with_rrd, with_images) = (cfg!(feature = "rerun"), cfg!(feature = "render"));
+    let total = 9 + usize::from(with_images);
     let mut steps: Vec<Step> = Vec::new();
     let mut step = |title: &str, files: Vec<PathBuf>, f: &mut dyn FnMut() -> Result<String>| -> Result<()> {
         eprintln!("[{}/{total}] {title}", steps.len() + 1);
@@ -117,6 +149,7 @@ pub fn run(args: &DemoArgs) -> Result<String> {
             })
         },
     )?;
+    let contact_rrd = out("rig_a_contact.rrd");
     let sim = |scene: &Path, model: ModelKind, stem: &str| SimulateArgs {
         scene: scene.to_path_buf(),
         model,
@@ -130,8 +163,12 @@ pub fn run(args: &DemoArgs) -> Result<String> {
         with_dte: true,
         with_mesh_force: true,
         corner_contact: true,
-        rrd: None,
-        frames: 0,
+        rrd: (with_rrd && model == ModelKind::Contact).then(|| contact_rrd.clone()),
+        frames: if with_rrd && with_images && model == ModelKind::Contact {
+            4
+        } else {
+            0
+        },
     };
     for (scene, model, stem, title) in [
         (
@@ -154,11 +191,15 @@ pub fn run(args: &DemoArgs) -> Result<String> {
         ),
     ] {
         let a = sim(scene, model, stem);
-        step(
-            title,
-            vec![out(&format!("{stem}.png")), out(&format!("{stem}.csv"))],
-            &mut || simulate::run(&a),
-        )?;
+        let mut files = vec![out(&format!("{stem}.png")), out(&format!("{stem}.csv"))];
+        files.extend(a.rrd.clone());
+        step(title, files, &mut || {
+            let mut text = simulate::run(&a)?;
+            if model == ModelKind::Contact && !with_rrd {
+                text.push_str("(no .rrd: this geartwin was built without the `rerun` feature)\n");
+            }
+            Ok(text)
+        })?;
     }
     for (a, b, stem, title) in [
         (
@@ -185,6 +226,47 @@ pub fn run(args: &DemoArgs) -> Result<String> {
         };
         step(title, vec![png], &mut || compare::run(&c))?;
     }
+    if with_images {
+        let frame = out("rig_a_cracked_frame.png");
+        let r = RenderArgs {
+            scene: cracked.clone(),
+            time_s: 0.0, // pinion tooth 0, the cracked one, in mesh
+            out: frame.clone(),
+            camera: CameraChoice::Iso,
+            eye: None,
+            look_at: None,
+            width: 960,
+            height: 720,
+            json: false,
+        };
+        step(
+            "headless rendering of rig_a_cracked (the cracked tooth, orange, in mesh)",
+            vec![frame],
+            &mut || render::run(&r),
+        )?;
+    }
+    let diag_dir = out("diagnosis");
+    let d = DiagnoseArgs {
+        scene: healthy.clone(),
+        recording: recording.clone(),
+        out: diag_dir.clone(),
+        model: ModelKind::Lumped6,
+        mesh: None,
+        no_calibration: false,
+        all_candidates: false,
+    };
+    let stem = recording
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    step(
+        &format!("diagnosis of the recording {stem} against rig_a (lumped6)"),
+        ["report.html", "report.json", "before.csv", "after.csv"]
+            .iter()
+            .map(|f| diag_dir.join(f))
+            .collect(),
+        &mut || diagnose::run(&d),
+    )?;
     let index = out("index.html");
     crate::atomic::write_atomic(&index, html(&steps, &args.out).as_bytes())
         .with_context(|| format!("cannot write {}", index.display()))?;
