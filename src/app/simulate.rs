@@ -40,7 +40,8 @@ pub enum ModelKind {
     /// across the face width; also records the housings' accelerations.
     Lumped18,
     /// The contact model on rapier (issue 4): the 6-DOF model's bodies and
-    /// parameters, tooth contact found from the exact flanks.
+    /// parameters (the 8-DOF model's with a motor and a load on couplings),
+    /// tooth contact found from the exact flanks.
     Contact,
 }
 
@@ -249,9 +250,14 @@ fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
         .with_context(|| format!("contact model of mesh `{mesh}` in {}", args.scene.display()))?;
     let mut out = String::new();
     if args.modes {
+        let twin = if model.drive_train.is_some() {
+            "lumped8"
+        } else {
+            "lumped6"
+        };
         let _ = writeln!(
             out,
-            "(--modes: the contact model shares lumped6's linearisation; see --model lumped6 --modes)"
+            "(--modes: the contact model shares {twin}'s linearisation; see --model {twin} --modes)"
         );
     }
     render::check_run_outputs(args.rrd.as_deref(), args.frames)?;

@@ -5,7 +5,8 @@
 //! - [`flank`]: the exact involute flanks and their contact (conjugate, tip
 //!   corner, coast side through the backlash) — the model's narrow phase;
 //! - [`model`]: the description built from a `Rig` (parameters identical to the
-//!   6-DOF lumped model's) and the forces of one instant;
+//!   6-DOF lumped model's, or to the 8-DOF model's with a drive train) and the
+//!   forces of one instant;
 //! - [`world`]: the rapier world — bodies, per-tooth convex pieces, and the
 //!   [`world::ToothContactHook`] that keeps rapier's rigid response out of the
 //!   gear-pair contacts;
@@ -17,6 +18,21 @@
 //! its chord sag L²/(8ρ) at the facet-passing frequency — 5 µm for rig A's
 //! pinion hulls of 8 points per flank, as large as the mean overlap itself —
 //! which is why the convex pieces only select the pairs to test.
+//!
+//! What it takes from a scene: the mesh's two gears as planar bodies (axial
+//! motion and tilts locked), each on the sum of its linear bearings to ground
+//! (coupled x–y stiffness refused); and the drive either on the gears' links
+//! (as `Lumped6::from_rig`) or on a motor and a load link, each joined to its
+//! gear's link by a torsional coupling (as `Lumped8::from_rig`: two more
+//! bodies that only turn, [`DriveTrain`]). Measured on seed 002
+//! (`tests/contact_drivetrain.rs`, conjugate contact): mean DTE within 0.2 % of
+//! lumped8's, the two torsional modes (lumped8's eigen-analysis: 186.20 and
+//! 682.48 Hz) ringing at 186.30 and 680.71 Hz (lumped8's time run: 186.30 and
+//! 680.77 Hz). Refused with [`ContactError::Scene`] naming the element:
+//! Hertzian bearings, bearings on housings and housings, bearings on the
+//! rotors, couplings other than motor–pinion and gear–load (or any coupling
+//! when the drive acts on the gears), extra inertias on links without a body,
+//! a drive on one gear's link and a rotor on the other side.
 
 pub mod flank;
 pub mod model;
@@ -24,7 +40,7 @@ pub mod simulate;
 pub mod world;
 
 pub use flank::{ContactKind, FlankContact, FlankSide, MeshFlanks, Pose2};
-pub use model::{CandidateSource, ContactModel, ContactOptions, LoadedToothContact, PairForces, PairState};
+pub use model::{CandidateSource, ContactModel, ContactOptions, DriveTrain, LoadedToothContact, PairForces, PairState};
 pub use simulate::{simulate_contact, ContactRun, ContactRunOptions, ContactStats};
 
 use thiserror::Error;

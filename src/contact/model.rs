@@ -26,6 +26,15 @@
 //! - drive: the input torque on the pinion, the balanced load torque on the
 //!   gear, both +z (against the gear's rotation), and the speed regulation of
 //!   the lumped models on the rigid rotation (`SpeedGovernor`).
+//!
+//! With a drive train ([`DriveTrain`]: the scene's drive on a motor and a load
+//! link, each on a torsional coupling to its gear's link) the parameters are
+//! those of [`Lumped8::from_rig`] instead, and the drive acts as in the 8-DOF
+//! model (seed 002's models 2–3): the input torque T_p on the motor rotor, the
+//! balanced load torque on the load rotor, the coupling torques
+//! τ_1 = k_1 (θ_m − θ_p) + c_1 (θ̇_m − θ̇_p) on the pinion (−τ_1 on the motor) and
+//! τ_2 = k_2 (θ_l − θ_g) + c_2 (θ̇_l − θ̇_g) on the gear (−τ_2 on the load), and
+//! the 8-DOF model's speed regulation on the rigid rotation of all four.
 
 use std::f64::consts::PI;
 
@@ -33,8 +42,8 @@ use super::flank::{ContactKind, FlankContact, MeshFlanks, Pose2};
 use super::ContactError;
 use crate::gear::ContactPair;
 use crate::lumped::pair_table::PairTable;
-use crate::lumped::{Lumped6, StiffnessSource};
-use crate::scene::Rig;
+use crate::lumped::{Lumped6, Lumped8, StiffnessSource};
+use crate::scene::{BearingStiffness, Rig, Support};
 use crate::stiffness::{MeshStiffness, TvmsOptions};
 
 /// Roll-length margin of the closed-form pair selection, m: beyond the active
@@ -88,6 +97,11 @@ pub struct PairState {
     pub gear: [f64; 3],
     /// Gear velocity.
     pub gear_rate: [f64; 3],
+    /// Motor rotor: cumulative angle (rad) and rate (rad/s), in the pinion's
+    /// sense (zero without a [`DriveTrain`]).
+    pub motor: [f64; 2],
+    /// Load rotor: cumulative angle and rate, in the gear's sense.
+    pub load: [f64; 2],
 }
 
 /// One tooth contact carrying load.
@@ -116,6 +130,9 @@ pub struct PairForces {
     pub gear: [f64; 3],
     /// Total normal mesh force (drive flanks positive, coast negative), N.
     pub mesh_force_n: f64,
+    /// Torque on the motor rotor and on the load rotor, N·m (zero without a
+    /// [`DriveTrain`]).
+    pub rotors_nm: [f64; 2],
     /// The loaded contacts.
     pub contacts: Vec<LoadedToothContact>,
 }
@@ -147,13 +164,28 @@ pub struct ContactModel {
     /// Options.
     pub options: ContactOptions,
     has_deviations: (bool, bool),
+    /// Motor and load on torsional couplings (None: the drive acts on the gears' links).
+    pub drive_train: Option<DriveTrain>,
+}
+
+/// The motor and the load of a rig whose drive acts on them, each joined to its
+/// gear's link by a torsional coupling (the 8-DOF lumped model's topology).
+#[derive(Debug, Clone)]
+pub struct DriveTrain {
+    /// The 8-DOF lumped model of the same rig: the source of the rotors'
+    /// inertias, the couplings, the drive and the speed regulation.
+    pub lumped: Lumped8,
+    /// Motor and load link names.
+    pub links: (String, String),
+    /// World positions of the motor's and the load's link origins, m.
+    pub origins_m: ([f64; 3], [f64; 3]),
 }
 
 impl ContactModel {
     /// The contact model of mesh `mesh_name` of `rig`.
     pub fn from_rig(rig: &Rig, mesh_name: &str, options: ContactOptions) -> Result<Self, ContactError> {
         let tvms = TvmsOptions::default();
-        let lumped = Lumped6::from_rig(rig, mesh_name, &tvms)?;
+        let (lumped, drive_train) = pair_and_drive_train(rig, mesh_name, &tvms)?;
         let StiffnessSource::Tvms(ms) = &lumped.mesh.stiffness else {
             return Err(ContactError::Invalid("the mesh has no TVMS tables".into()));
         };
@@ -231,6 +263,7 @@ impl ContactModel {
             options,
             has_deviations,
             stiffness,
+            drive_train,
         })
     }
 
@@ -239,7 +272,10 @@ impl ContactModel {
     /// frequency error (ωΔt)²/24 stays below 0.2 % on the highest mode and below
     /// 0.01 % on the modes under the fifth mesh harmonic).
     pub fn physics_time_step_s(&self) -> Result<f64, ContactError> {
-        let m = crate::lumped::modes(&self.lumped)?;
+        let m = match &self.drive_train {
+            Some(d) => crate::lumped::modes(&d.lumped)?,
+            None => crate::lumped::modes(&self.lumped)?,
+        };
         let f_max = m.frequencies_hz.iter().copied().fold(0.0, f64::max);
         if f_max <= 0.0 {
             return Err(ContactError::Invalid("the model has no elastic mode".into()));
@@ -314,6 +350,37 @@ impl ContactModel {
                 -omega * t / ratio + q[5],
             ],
             gear_rate: [vg[0], vg[1], -omega / ratio + v[5]],
+            motor: match (q.get(6), v.get(6)) {
+                (Some(qm), Some(vm)) => [omega * t + qm, omega + vm],
+                _ => [0.0; 2],
+            },
+            load: match (q.get(7), v.get(7)) {
+                (Some(ql), Some(vl)) => [-omega * t / ratio + ql, -omega / ratio + vl],
+                _ => [0.0; 2],
+            },
+        }
+    }
+
+    /// The rotors' lumped coordinates (θ_m, θ_l) and rates of a state at time t
+    /// (relative to the nominal rotation, as the 8-DOF model's q₆, q₇).
+    pub fn rotor_coordinates(&self, t: f64, s: &PairState) -> ([f64; 2], [f64; 2]) {
+        let omega = self.lumped.params.operating.pinion_speed_rad_s;
+        let ratio = self.stiffness.geometry.gear.base_radius_m / self.stiffness.geometry.pinion.base_radius_m;
+        (
+            [s.motor[0] - omega * t, s.load[0] + omega * t / ratio],
+            [s.motor[1] - omega, s.load[1] + omega / ratio],
+        )
+    }
+
+    /// The state (q, q̇) of the lumped model the parameters come from (6-DOF, or
+    /// 8-DOF with a drive train) at time t.
+    pub fn lumped_state(&self, t: f64, s: &PairState) -> Vec<f64> {
+        let (q, v) = self.lumped_coordinates(t, s);
+        if self.drive_train.is_some() {
+            let (qr, vr) = self.rotor_coordinates(t, s);
+            q.iter().chain(&qr).chain(&v).chain(&vr).copied().collect()
+        } else {
+            q.iter().chain(v.iter()).copied().collect()
         }
     }
 
@@ -391,6 +458,7 @@ impl ContactModel {
         out.pinion = [0.0; 3];
         out.gear = [0.0; 3];
         out.mesh_force_n = 0.0;
+        out.rotors_nm = [0.0; 2];
         out.contacts.clear();
         self.tooth_forces(s, drive, coast, out);
         self.support_and_drive(t, s, out);
@@ -482,15 +550,142 @@ impl ContactModel {
             body[0] += fx * xh[0] + fy * yh[0];
             body[1] += fx * xh[1] + fy * yh[1];
         }
-        out.pinion[2] += params.operating.pinion_torque_nm;
-        out.gear[2] += self.lumped.gear_torque_nm;
-        if let Some(gov) = &self.lumped.governor {
-            let mut acc = [0.0; 6];
-            gov.apply(&q, &v, &mut acc);
+        let Some(train) = &self.drive_train else {
+            out.pinion[2] += params.operating.pinion_torque_nm;
+            out.gear[2] += self.lumped.gear_torque_nm;
+            if let Some(gov) = &self.lumped.governor {
+                let mut acc = [0.0; 6];
+                gov.apply(&q, &v, &mut acc);
+                out.pinion[2] += params.pinion.polar_inertia_kg_m2 * acc[2];
+                out.gear[2] += params.gear.polar_inertia_kg_m2 * acc[5];
+            }
+            return;
+        };
+        // The 8-DOF model's rotor equations (lumped8.rs): the drive on the
+        // rotors, the couplings between rotor and gear.
+        let l8 = &train.lumped.params;
+        let (qr, vr) = self.rotor_coordinates(t, s);
+        let (c1, c2) = (&l8.input_coupling, &l8.output_coupling);
+        let t1 = c1.stiffness_nm_per_rad * (qr[0] - q[2]) + c1.damping_nm_s_per_rad * (vr[0] - v[2]);
+        let t2 = c2.stiffness_nm_per_rad * (qr[1] - q[5]) + c2.damping_nm_s_per_rad * (vr[1] - v[5]);
+        out.pinion[2] += t1;
+        out.gear[2] += t2;
+        out.rotors_nm = [params.operating.pinion_torque_nm - t1, self.lumped.gear_torque_nm - t2];
+        if let Some(gov) = &train.lumped.governor {
+            let q8 = [q[0], q[1], q[2], q[3], q[4], q[5], qr[0], qr[1]];
+            let v8 = [v[0], v[1], v[2], v[3], v[4], v[5], vr[0], vr[1]];
+            let mut acc = [0.0; 8];
+            gov.apply(&q8, &v8, &mut acc);
             out.pinion[2] += params.pinion.polar_inertia_kg_m2 * acc[2];
             out.gear[2] += params.gear.polar_inertia_kg_m2 * acc[5];
+            out.rotors_nm[0] += l8.motor_inertia_kg_m2 * acc[6];
+            out.rotors_nm[1] += l8.load_inertia_kg_m2 * acc[7];
         }
     }
+}
+
+/// The gear pair's lumped model and the drive train of mesh `mesh_name` of
+/// `rig`: [`Lumped6::from_rig`] where the drive acts on the gears' links,
+/// [`Lumped8::from_rig`] (its pair, and the drive train) where it acts on a
+/// motor and a load. What the contact model cannot take is refused here with
+/// the element's name.
+fn pair_and_drive_train(
+    rig: &Rig,
+    mesh_name: &str,
+    tvms: &TvmsOptions,
+) -> Result<(Lumped6, Option<DriveTrain>), ContactError> {
+    let scene_error = |what: String| ContactError::Scene(rig.source().display().to_string(), what);
+    let mesh = rig
+        .mesh(mesh_name)
+        .ok_or_else(|| ContactError::Invalid(format!("no mesh `{mesh_name}`")))?;
+    let link_of = |gear: &str| rig.gear(gear).map(|g| g.link.clone()).unwrap_or_default();
+    let (pl, gl) = (link_of(&mesh.spec.pinion.name), link_of(&mesh.spec.gear.name));
+    for b in rig.bearings() {
+        if let BearingStiffness::Hertz(_) = b.stiffness {
+            return Err(scene_error(format!(
+                "bearing `{}` has a Hertzian law: the contact model takes linear bearings",
+                b.name
+            )));
+        }
+        if let Support::Housing(h) = &b.support {
+            return Err(scene_error(format!(
+                "bearing `{}` sits on housing `{h}`: the contact model puts bearings on ground",
+                b.name
+            )));
+        }
+    }
+    if let Some(h) = rig.housings().first() {
+        return Err(scene_error(format!(
+            "housing `{}`: the contact model has no housings",
+            h.name
+        )));
+    }
+    let d = rig.drive();
+    if d.input_link == pl && d.load_link == gl {
+        if let Some(c) = rig.couplings().first() {
+            return Err(scene_error(format!(
+                "coupling `{}`: the drive acts on the gears' links, so the contact model has no rotor for it",
+                c.name
+            )));
+        }
+        if let Some(r) = rig.inertias().iter().find(|r| r.link != pl && r.link != gl) {
+            return Err(scene_error(format!(
+                "inertia `{}` on link `{}`: the contact model has no body for it",
+                r.name, r.link
+            )));
+        }
+        return Ok((Lumped6::from_rig(rig, mesh_name, tvms)?, None));
+    }
+    if d.input_link == pl || d.load_link == gl {
+        return Err(scene_error(format!(
+            "the drive acts on `{}` and `{}`: the contact model takes both on the gears' links `{pl}` and `{gl}`, \
+             or a motor and a load on couplings to them",
+            d.input_link, d.load_link
+        )));
+    }
+    let used = [
+        (d.input_link.as_str(), pl.as_str()),
+        (gl.as_str(), d.load_link.as_str()),
+    ];
+    if let Some(c) = rig.couplings().iter().find(|c| {
+        !used
+            .iter()
+            .any(|(a, b)| (c.from == *a && c.to == *b) || (c.from == *b && c.to == *a))
+    }) {
+        return Err(scene_error(format!(
+            "coupling `{}` between `{}` and `{}`: the contact model takes one coupling motor–pinion and one gear–load",
+            c.name, c.from, c.to
+        )));
+    }
+    let on_model = |l: &str| [d.input_link.as_str(), d.load_link.as_str(), &pl, &gl].contains(&l);
+    if let Some(r) = rig.inertias().iter().find(|r| !on_model(&r.link)) {
+        return Err(scene_error(format!(
+            "inertia `{}` on link `{}`: the contact model has no body for it",
+            r.name, r.link
+        )));
+    }
+    for link in [&d.input_link, &d.load_link] {
+        if let Some(b) = rig.bearings_on(link).next() {
+            return Err(scene_error(format!(
+                "bearing `{}` on rotor link `{link}`: the contact model's rotors only turn",
+                b.name
+            )));
+        }
+    }
+    let lumped8 = Lumped8::from_rig(rig, mesh_name, tvms)?;
+    let origin = |link: &str| {
+        rig.joints()
+            .iter()
+            .find(|j| j.child == link)
+            .map(|j| [j.origin_m.x, j.origin_m.y, j.origin_m.z])
+            .unwrap_or([0.0; 3])
+    };
+    let train = DriveTrain {
+        links: (d.input_link.clone(), d.load_link.clone()),
+        origins_m: (origin(&d.input_link), origin(&d.load_link)),
+        lumped: lumped8.clone(),
+    };
+    Ok((lumped8.pair, Some(train)))
 }
 
 fn pair(tp: u32, tg: u32, pinion_roll_m: f64, gear_roll_m: f64) -> ContactPair {

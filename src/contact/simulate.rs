@@ -34,6 +34,10 @@ pub struct ContactRunOptions {
     pub motion_rate_hz: f64,
     /// Time the stages of each step (rapier's counters and the force computation).
     pub profile: bool,
+    /// Added to the start state's rates in the lumped coordinates (x_p, y_p,
+    /// θ_p, x_g, y_g, θ_g, θ_m, θ_l), m/s and rad/s, for free-vibration checks;
+    /// the last two only with a drive train (default zero: the static equilibrium).
+    pub start_rate_offset: [f64; 8],
 }
 
 impl ContactRunOptions {
@@ -45,6 +49,7 @@ impl ContactRunOptions {
             sample_rate_hz,
             motion_rate_hz: 500.0,
             profile: false,
+            start_rate_offset: [0.0; 8],
         }
     }
 }
@@ -136,9 +141,13 @@ pub fn simulate_contact(
     let total_steps = (settle_samples + samples) * per_sample;
     let t0 = -(settle_samples as f64) / fs;
 
-    let eq = static_equilibrium(&model.lumped, &StaticOptions::default())?;
-    let (q, v) = eq.state.split_at(6);
-    let start = model.state_of_lumped(t0, q, v);
+    let eq = match &model.drive_train {
+        Some(train) => static_equilibrium(&train.lumped, &StaticOptions::default())?,
+        None => static_equilibrium(&model.lumped, &StaticOptions::default())?,
+    };
+    let (q, v) = eq.state.split_at(eq.state.len() / 2);
+    let v: Vec<f64> = v.iter().zip(&opts.start_rate_offset).map(|(a, b)| a + b).collect();
+    let start = model.state_of_lumped(t0, q, &v);
     let mut world = ContactWorld::new(model, &start, dt)?;
     if opts.profile {
         world.enable_counters();
@@ -214,7 +223,7 @@ pub fn simulate_contact(
             }
         }
         let tr = Instant::now();
-        world.step(&forces.pinion, &forces.gear);
+        world.step(&forces.pinion, &forces.gear, &forces.rotors_nm);
         stats.rapier_s += tr.elapsed().as_secs_f64();
         if opts.profile {
             let [b, n, s, _] = world.rapier_times_ms();
@@ -234,12 +243,12 @@ pub fn simulate_contact(
     stats.hook_calls = world.hook.calls();
     let recording = probe_recording(&probes, &model.lumped.params.operating, fs)?;
     let end = world.state();
-    let (q, v) = model.lumped_coordinates(t0 + total_steps as f64 * dt, &end);
+    let final_state = model.lumped_state(t0 + total_steps as f64 * dt, &end);
     Ok(ContactRun {
         mesh,
         simulation: Simulation {
             recording,
-            final_state: q.iter().chain(v.iter()).copied().collect(),
+            final_state,
             stats: SolveStats {
                 steps: total_steps,
                 rejected: 0,

@@ -12,6 +12,9 @@
 //!
 //! Bodies move in their plane: the rig A data give radial supports only, so the
 //! axial translation and the tilts are locked (as in the 6-DOF lumped model).
+//! With a drive train the motor and the load rotor are two more bodies, on
+//! their links' origins, that only turn about z (every translation and tilt
+//! locked; no collider), their coupling torques applied like the other forces.
 //!
 //! The convex pieces are the hulls of the involute part of each tooth (form to
 //! tip circle, `HULL_POINTS_PER_FLANK` points per flank, over the face width).
@@ -78,6 +81,10 @@ pub struct ContactWorld {
     handles: (RigidBodyHandle, RigidBodyHandle),
     /// Cumulative angles (the bodies' quaternions only know them modulo 2π).
     angles: (f64, f64),
+    /// Motor and load rotors (with a drive train).
+    rotors: Option<(RigidBodyHandle, RigidBodyHandle)>,
+    /// Their cumulative angles.
+    rotor_angles: (f64, f64),
     /// World angle of the mesh frame's x axis (the line of centres), rad.
     frame_rad: f64,
     origin: [f64; 3],
@@ -141,6 +148,28 @@ impl ContactWorld {
             collider_handles.push(colliders.insert_with_parent(collider, h, &mut bodies));
             handles.push(h);
         }
+        let rotors = model.drive_train.as_ref().map(|train| {
+            let l8 = &train.lumped.params;
+            let mut rotor = |inertia: f64, at: [f64; 3]| {
+                let rb = RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(at[0], at[1], at[2]))
+                    .locked_axes(
+                        LockedAxes::TRANSLATION_LOCKED | LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
+                    )
+                    .additional_mass_properties(MassProperties::new(
+                        Vector::ZERO,
+                        0.0,
+                        Vector::new(inertia, inertia, inertia),
+                    ))
+                    .can_sleep(false)
+                    .build();
+                bodies.insert(rb)
+            };
+            (
+                rotor(l8.motor_inertia_kg_m2, train.origins_m.0),
+                rotor(l8.load_inertia_kg_m2, train.origins_m.1),
+            )
+        });
         let hook = ToothContactHook {
             colliders: (collider_handles[0], collider_handles[1]),
             calls: AtomicUsize::new(0),
@@ -160,6 +189,8 @@ impl ContactWorld {
             hook,
             handles: (handles[0], handles[1]),
             angles: (s.pinion[2], s.gear[2]),
+            rotors,
+            rotor_angles: (s.motor[0], s.load[0]),
             frame_rad: model.centre_line_rad,
             origin: model.origin_m,
         };
@@ -167,7 +198,7 @@ impl ContactWorld {
         // A step of zero length runs the collision detection only: the first candidates.
         let dt = world.params.dt;
         world.params.dt = 0.0;
-        world.step(&[0.0; 3], &[0.0; 3]);
+        world.step(&[0.0; 3], &[0.0; 3], &[0.0; 2]);
         world.params.dt = dt;
         Ok(world)
     }
@@ -200,6 +231,26 @@ impl ContactWorld {
             body.set_angvel(Vector::new(0.0, 0.0, rate[2]), true);
         }
         self.angles = (s.pinion[2], s.gear[2]);
+        if let Some((hm, hl)) = self.rotors {
+            for (h, [angle, rate]) in [(hm, s.motor), (hl, s.load)] {
+                let body = &mut self.bodies[h];
+                let t = body.translation();
+                body.set_position(
+                    Pose::from_parts(t, Rotation::from_rotation_z(angle + self.frame_rad)),
+                    true,
+                );
+                body.set_angvel(Vector::new(0.0, 0.0, rate), true);
+            }
+            self.rotor_angles = (s.motor[0], s.load[0]);
+        }
+    }
+
+    /// Cumulative angle (in the mesh frame) of a body whose last read angle was `prev`.
+    fn unwrapped_angle(&self, h: RigidBodyHandle, prev: f64) -> f64 {
+        let q = self.bodies[h].rotation();
+        let angle = 2.0 * q.z.atan2(q.w) - self.frame_rad;
+        let d = angle - prev;
+        prev + (d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round())
     }
 
     /// The bodies' state in the mesh frame, angles unwrapped from the last read.
@@ -211,12 +262,9 @@ impl ContactWorld {
             let p = self.to_mesh([t.x - self.origin[0], t.y - self.origin[1]]);
             let lv = body.linvel();
             let v = self.to_mesh([lv.x, lv.y]);
-            let q = body.rotation();
-            let angle = 2.0 * q.z.atan2(q.w) - self.frame_rad;
-            let prev = if i == 0 { self.angles.0 } else { self.angles.1 };
-            let d = angle - prev;
-            let cumulative = prev + (d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round());
             let w = body.angvel().z;
+            let prev = if i == 0 { self.angles.0 } else { self.angles.1 };
+            let cumulative = self.unwrapped_angle(h, prev);
             if i == 0 {
                 self.angles.0 = cumulative;
                 out.pinion = [p[0], p[1], cumulative];
@@ -227,12 +275,29 @@ impl ContactWorld {
                 out.gear_rate = [v[0], v[1], w];
             }
         }
+        if let Some((hm, hl)) = self.rotors {
+            let (m, l) = (
+                self.unwrapped_angle(hm, self.rotor_angles.0),
+                self.unwrapped_angle(hl, self.rotor_angles.1),
+            );
+            self.rotor_angles = (m, l);
+            out.motor = [m, self.bodies[hm].angvel().z];
+            out.load = [l, self.bodies[hl].angvel().z];
+        }
         out
     }
 
-    /// Applies forces [f_x, f_y, τ_z] (mesh frame) to the pinion and the gear and
-    /// advances one time step.
-    pub fn step(&mut self, pinion: &[f64; 3], gear: &[f64; 3]) {
+    /// Applies forces [f_x, f_y, τ_z] (mesh frame) to the pinion and the gear,
+    /// torques τ_z to the motor and the load rotor (ignored without a drive
+    /// train), and advances one time step.
+    pub fn step(&mut self, pinion: &[f64; 3], gear: &[f64; 3], rotors_nm: &[f64; 2]) {
+        if let Some((hm, hl)) = self.rotors {
+            for (h, tau) in [(hm, rotors_nm[0]), (hl, rotors_nm[1])] {
+                let body = &mut self.bodies[h];
+                body.reset_torques(false);
+                body.add_torque(Vector::new(0.0, 0.0, tau), false);
+            }
+        }
         for (h, f) in [(self.handles.0, pinion), (self.handles.1, gear)] {
             let fw = self.to_world([f[0], f[1]]);
             let body = &mut self.bodies[h];
