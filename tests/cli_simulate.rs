@@ -133,12 +133,12 @@ fn contact_model_writes_the_same_recording_as_the_lumped_models() {
 
 #[test]
 fn contact_model_refuses_a_rig_it_cannot_take_and_says_why() {
-    // seed 003's rig has its bearings on housings: the planar contact model
-    // (lumped6's supports) names the bearing that it cannot take.
+    // This rig has Hertzian bearings: the contact model (linear bearings
+    // only) names the bearing that it cannot take.
     let out = bin()
         .args([
             "simulate",
-            "scenes/seed003_nonuniform.urdf",
+            "tests/data/scenes/good/two_stage_all_features.urdf",
             "--model",
             "contact",
             "--duration",
@@ -149,7 +149,7 @@ fn contact_model_refuses_a_rig_it_cannot_take_and_says_why() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("seed003_nonuniform.urdf") && err.contains("bearing"),
+        err.contains("two_stage_all_features.urdf") && err.contains("bearing") && err.contains("Hertzian"),
         "{err}"
     );
 }

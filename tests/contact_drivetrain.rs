@@ -3,6 +3,8 @@
 //! the same scene (seed 002's models 2–3), whose parameters it takes by
 //! construction; and the scene elements it still refuses, by name.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use geartwin::contact::{simulate_contact, ContactError, ContactModel, ContactOptions, ContactRun, ContactRunOptions};
@@ -65,29 +67,10 @@ fn mesh_harmonic(x: &[f64], k: u32) -> (f64, bool) {
     (a, a > spec.amplitude[i - 1] && a > spec.amplitude[i + 1])
 }
 
-/// The frequency and amplitude of the largest Hann-windowed DTFT magnitude of
-/// `x` (mean removed) within ±`span` (relative) of `f0_hz`, on a 0.01 Hz grid
-/// (a zero-padded spectrum, finer than the record's 1/T).
+/// The Hann-windowed peak of `x` within ±`span` (relative) of `f0_hz`, on a
+/// 0.01 Hz grid: (frequency, amplitude).
 fn peak_near(x: &[f64], f0_hz: f64, span: f64) -> (f64, f64) {
-    let m = mean(x);
-    let n = x.len();
-    let hann = |i: usize| (std::f64::consts::PI * i as f64 / n as f64).sin().powi(2);
-    let gain: f64 = (0..n).map(hann).sum();
-    let magnitude = |f: f64| {
-        let w = std::f64::consts::TAU * f / FS;
-        let (re, im) = x.iter().enumerate().fold((0.0, 0.0), |(re, im), (i, v)| {
-            let (s, c) = (w * i as f64).sin_cos();
-            (re + (v - m) * hann(i) * c, im - (v - m) * hann(i) * s)
-        });
-        2.0 * re.hypot(im) / gain
-    };
-    let (lo, hi) = (f0_hz * (1.0 - span), f0_hz * (1.0 + span));
-    let steps = ((hi - lo) / 0.01).ceil() as usize;
-    (0..=steps)
-        .map(|i| lo + (hi - lo) * i as f64 / steps as f64)
-        .map(|f| (f, magnitude(f)))
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .unwrap()
+    common::hann_peak(x, FS, f0_hz * (1.0 - span), f0_hz * (1.0 + span), 0.01)
 }
 
 #[test]
@@ -305,10 +288,47 @@ fn what_the_contact_model_cannot_take_is_refused_by_name() {
     );
     let what = scene_error(&hertz);
     assert!(what.contains("`pinion_bearing`") && what.contains("Hertzian"), "{what}");
-    // Bearings on housings (seed 003).
-    let seed003 = scene::load(&scene_path("seed003_nonuniform.urdf")).unwrap();
-    let what = scene_error(&seed003);
-    assert!(what.contains("housing"), "{what}");
+    // One housing under both gears.
+    let shared = variant(
+        &rig_a,
+        "rig_a_shared_housing",
+        &[
+            (
+                r#"<link name="ground"/>"#,
+                r#"<link name="ground"/>
+  <link name="frame"/>
+  <joint name="frame_mount" type="fixed"><parent link="ground"/><child link="frame"/></joint>"#,
+            ),
+            (
+                r#"    <bearing name="pinion_bearing""#,
+                r#"    <housing name="frame" link="frame" mass="20 kg" kx="1e9 N/m" ky="1e9 N/m" cx="1e3 N*s/m" cy="1e3 N*s/m"/>
+    <bearing name="pinion_bearing""#,
+            ),
+            (r#"housing="ground""#, r#"housing="frame""#),
+        ],
+    );
+    let what = scene_error(&shared);
+    assert!(what.contains("housing `frame`"), "{what}");
+    // Housings with a drive train (seed 002 with its pinion bearing on one).
+    let seed002 = variant(
+        &scene_path("seed002_mohammed.urdf"),
+        "seed002_housing",
+        &[
+            (
+                r#"<link name="ground"/>"#,
+                r#"<link name="ground"/>
+  <link name="pinion_housing"/>
+  <joint name="housing_mount" type="fixed"><parent link="ground"/><child link="pinion_housing"/></joint>"#,
+            ),
+            (
+                r#"<bearing name="input_bearing" link="pinion""#,
+                r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg" kx="1e9 N/m" ky="1e9 N/m" cx="1e3 N*s/m" cy="1e3 N*s/m"/>
+    <bearing name="input_bearing" link="pinion" housing="pinion_housing""#,
+            ),
+        ],
+    );
+    let what = scene_error(&seed002);
+    assert!(what.contains("housing `pinion_housing`"), "{what}");
     // A coupling with the drive on the gears' links: no rotor to put it on.
     let coupled = variant(
         &rig_a,

@@ -21,18 +21,24 @@
 //!
 //! What it takes from a scene: the mesh's two gears as planar bodies (axial
 //! motion and tilts locked), each on the sum of its linear bearings to ground
-//! (coupled x–y stiffness refused); and the drive either on the gears' links
+//! (coupled x–y stiffness refused) and on bearings to housings (up to
+//! [`MAX_HOUSINGS`], one shaft each: planar masses on springs to ground,
+//! [`HousingBody`]); and the drive either on the gears' links
 //! (as `Lumped6::from_rig`) or on a motor and a load link, each joined to its
 //! gear's link by a torsional coupling (as `Lumped8::from_rig`: two more
 //! bodies that only turn, [`DriveTrain`]). Measured on seed 002
 //! (`tests/contact_drivetrain.rs`, conjugate contact): mean DTE within 0.2 % of
 //! lumped8's, the two torsional modes (lumped8's eigen-analysis: 186.20 and
 //! 682.48 Hz) ringing at 186.30 and 680.71 Hz (lumped8's time run: 186.30 and
-//! 680.77 Hz). Refused with [`ContactError::Scene`] naming the element:
-//! Hertzian bearings, bearings on housings and housings, bearings on the
-//! rotors, couplings other than motor–pinion and gear–load (or any coupling
-//! when the drive acts on the gears), extra inertias on links without a body,
-//! a drive on one gear's link and a rotor on the other side.
+//! 680.77 Hz). Rig A with its pinion bearing on a 5 kg housing
+//! (`tests/contact_housing.rs`): the chain's closed-form modes across the LOA
+//! 983.25 and 3473.73 Hz ring at 983.12 and 3473.41 Hz, and the static
+//! deflection along it is F (k_b + k_h)/(k_b k_h) within 1e-5. Refused with
+//! [`ContactError::Scene`] naming the element: Hertzian bearings, a housing
+//! under two shafts or with a drive train, bearings on the rotors, couplings
+//! other than motor–pinion and gear–load (or any coupling when the drive acts
+//! on the gears), extra inertias on links without a body, a drive on one
+//! gear's link and a rotor on the other side.
 
 pub mod flank;
 pub mod model;
@@ -40,7 +46,10 @@ pub mod simulate;
 pub mod world;
 
 pub use flank::{ContactKind, FlankContact, FlankSide, MeshFlanks, Pose2};
-pub use model::{CandidateSource, ContactModel, ContactOptions, DriveTrain, LoadedToothContact, PairForces, PairState};
+pub use model::{
+    CandidateSource, ContactModel, ContactOptions, DriveTrain, HousingBody, LoadedToothContact, PairForces, PairState,
+    MAX_HOUSINGS,
+};
 pub use simulate::{simulate_contact, ContactRun, ContactRunOptions, ContactStats};
 
 use thiserror::Error;

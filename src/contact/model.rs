@@ -42,7 +42,7 @@ use super::flank::{ContactKind, FlankContact, MeshFlanks, Pose2};
 use super::ContactError;
 use crate::gear::ContactPair;
 use crate::lumped::pair_table::PairTable;
-use crate::lumped::{Lumped6, Lumped8, StiffnessSource};
+use crate::lumped::{Lumped6, Lumped8, RadialSupport, StiffnessSource};
 use crate::scene::{BearingStiffness, Rig, Support};
 use crate::stiffness::{MeshStiffness, TvmsOptions};
 
@@ -102,6 +102,32 @@ pub struct PairState {
     pub motor: [f64; 2],
     /// Load rotor: cumulative angle and rate, in the gear's sense.
     pub load: [f64; 2],
+    /// Housings' displacements from rest and velocities in the mesh frame
+    /// (x, y, ẋ, ẏ; m, m/s), in [`ContactModel::housings`] order (zero beyond).
+    pub housings: [[f64; 4]; MAX_HOUSINGS],
+}
+
+/// Most housings a contact model takes.
+pub const MAX_HOUSINGS: usize = 4;
+
+/// A housing (a planar mass on springs to ground, the scene's `<housing>`)
+/// and the bearings between it and the gears.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HousingBody {
+    /// The scene's housing name and its link.
+    pub name: String,
+    /// The housing's link (its pose).
+    pub link: String,
+    /// World position of the housing link's origin, m.
+    pub origin_m: [f64; 3],
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Springs and dampers to ground (x across the LOA, y along it).
+    pub ground: RadialSupport,
+    /// The gear (0 pinion, 1 gear) its bearings carry and their sum.
+    pub gear: usize,
+    /// The bearings between that gear and this housing, summed.
+    pub bearing: RadialSupport,
 }
 
 /// One tooth contact carrying load.
@@ -133,6 +159,8 @@ pub struct PairForces {
     /// Torque on the motor rotor and on the load rotor, N·m (zero without a
     /// [`DriveTrain`]).
     pub rotors_nm: [f64; 2],
+    /// Forces on the housings (mesh frame), N.
+    pub housings_n: [[f64; 2]; MAX_HOUSINGS],
     /// The loaded contacts.
     pub contacts: Vec<LoadedToothContact>,
 }
@@ -166,6 +194,11 @@ pub struct ContactModel {
     has_deviations: (bool, bool),
     /// Motor and load on torsional couplings (None: the drive acts on the gears' links).
     pub drive_train: Option<DriveTrain>,
+    /// Housings carrying bearings (empty: every bearing on ground).
+    pub housings: Vec<HousingBody>,
+    /// With housings: the bearings on ground of the pinion and of the gear
+    /// (the lumped model's supports are then the series equivalents).
+    ground_supports: (RadialSupport, RadialSupport),
 }
 
 /// The motor and the load of a rig whose drive acts on them, each joined to its
@@ -185,7 +218,7 @@ impl ContactModel {
     /// The contact model of mesh `mesh_name` of `rig`.
     pub fn from_rig(rig: &Rig, mesh_name: &str, options: ContactOptions) -> Result<Self, ContactError> {
         let tvms = TvmsOptions::default();
-        let (lumped, drive_train) = pair_and_drive_train(rig, mesh_name, &tvms)?;
+        let (lumped, drive_train, housings, ground_supports) = pair_and_drive_train(rig, mesh_name, &tvms)?;
         let StiffnessSource::Tvms(ms) = &lumped.mesh.stiffness else {
             return Err(ContactError::Invalid("the mesh has no TVMS tables".into()));
         };
@@ -264,6 +297,8 @@ impl ContactModel {
             has_deviations,
             stiffness,
             drive_train,
+            housings,
+            ground_supports,
         })
     }
 
@@ -276,7 +311,14 @@ impl ContactModel {
             Some(d) => crate::lumped::modes(&d.lumped)?,
             None => crate::lumped::modes(&self.lumped)?,
         };
-        let f_max = m.frequencies_hz.iter().copied().fold(0.0, f64::max);
+        // The housings' rows of the stiffness matrix bound their modes
+        // (Gershgorin: ω² ≤ Σ_j |K_ij| / m_i, twice the bearing plus the ground).
+        let housing_hz = self.housings.iter().map(|h| {
+            let k = (2.0 * h.bearing.kx_n_per_m + h.ground.kx_n_per_m)
+                .max(2.0 * h.bearing.ky_n_per_m + h.ground.ky_n_per_m);
+            (k / h.mass_kg).sqrt() / (2.0 * PI)
+        });
+        let f_max = m.frequencies_hz.iter().copied().chain(housing_hz).fold(0.0, f64::max);
         if f_max <= 0.0 {
             return Err(ContactError::Invalid("the model has no elastic mode".into()));
         }
@@ -358,7 +400,33 @@ impl ContactModel {
                 (Some(ql), Some(vl)) => [-omega * t / ratio + ql, -omega / ratio + vl],
                 _ => [0.0; 2],
             },
+            housings: self.housings_at_rest_of(q, v),
         }
+    }
+
+    /// The housings' displacements (mesh frame) where their springs balance
+    /// the bearings' at gear displacements q (lumped coordinates, LOA frame):
+    /// k_b (u − u_h) = k_h u_h per direction, u_h = k_b u / (k_b + k_h); the
+    /// same of the velocities.
+    fn housings_at_rest_of(&self, q: &[f64], v: &[f64]) -> [[f64; 4]; MAX_HOUSINGS] {
+        let (xh, yh) = self.loa_frame;
+        let mut out = [[0.0; 4]; MAX_HOUSINGS];
+        for (h, o) in self.housings.iter().zip(out.iter_mut()) {
+            let at = 3 * h.gear;
+            let share = |kb: f64, kh: f64| kb / (kb + kh);
+            let (sx, sy) = (
+                share(h.bearing.kx_n_per_m, h.ground.kx_n_per_m),
+                share(h.bearing.ky_n_per_m, h.ground.ky_n_per_m),
+            );
+            let (x, y, vx, vy) = (sx * q[at], sy * q[at + 1], sx * v[at], sy * v[at + 1]);
+            *o = [
+                x * xh[0] + y * yh[0],
+                x * xh[1] + y * yh[1],
+                vx * xh[0] + vy * yh[0],
+                vx * xh[1] + vy * yh[1],
+            ];
+        }
+        out
     }
 
     /// The rotors' lumped coordinates (θ_m, θ_l) and rates of a state at time t
@@ -459,6 +527,7 @@ impl ContactModel {
         out.gear = [0.0; 3];
         out.mesh_force_n = 0.0;
         out.rotors_nm = [0.0; 2];
+        out.housings_n = [[0.0; 2]; MAX_HOUSINGS];
         out.contacts.clear();
         self.tooth_forces(s, drive, coast, out);
         self.support_and_drive(t, s, out);
@@ -541,14 +610,43 @@ impl ContactModel {
         let params = &self.lumped.params;
         let (xh, yh) = self.loa_frame;
         let (q, v) = self.lumped_coordinates(t, s);
+        let supports = if self.housings.is_empty() {
+            (&params.pinion_support, &params.gear_support)
+        } else {
+            (&self.ground_supports.0, &self.ground_supports.1)
+        };
         for (body, sup, (x, y, vx, vy)) in [
-            (&mut out.pinion, &params.pinion_support, (q[0], q[1], v[0], v[1])),
-            (&mut out.gear, &params.gear_support, (q[3], q[4], v[3], v[4])),
+            (&mut out.pinion, supports.0, (q[0], q[1], v[0], v[1])),
+            (&mut out.gear, supports.1, (q[3], q[4], v[3], v[4])),
         ] {
             let fx = -sup.kx_n_per_m * x - sup.cx_n_s_per_m * vx;
             let fy = -sup.ky_n_per_m * y - sup.cy_n_s_per_m * vy;
             body[0] += fx * xh[0] + fy * yh[0];
             body[1] += fx * xh[1] + fy * yh[1];
+        }
+        // Bearings between gear and housing, housings on their springs to
+        // ground (LOA frame, diagonal as the scene gives them).
+        let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+        for (i, h) in self.housings.iter().enumerate() {
+            let u = s.housings[i];
+            let (hx, hy, hvx, hvy) = (
+                dot([u[0], u[1]], xh),
+                dot([u[0], u[1]], yh),
+                dot([u[2], u[3]], xh),
+                dot([u[2], u[3]], yh),
+            );
+            let at = 3 * h.gear;
+            let (b, g) = (&h.bearing, &h.ground);
+            let fx = -b.kx_n_per_m * (q[at] - hx) - b.cx_n_s_per_m * (v[at] - hvx);
+            let fy = -b.ky_n_per_m * (q[at + 1] - hy) - b.cy_n_s_per_m * (v[at + 1] - hvy);
+            let (gx, gy) = (
+                -fx - g.kx_n_per_m * hx - g.cx_n_s_per_m * hvx,
+                -fy - g.ky_n_per_m * hy - g.cy_n_s_per_m * hvy,
+            );
+            let body = if h.gear == 0 { &mut out.pinion } else { &mut out.gear };
+            body[0] += fx * xh[0] + fy * yh[0];
+            body[1] += fx * xh[1] + fy * yh[1];
+            out.housings_n[i] = [gx * xh[0] + gy * yh[0], gx * xh[1] + gy * yh[1]];
         }
         let Some(train) = &self.drive_train else {
             out.pinion[2] += params.operating.pinion_torque_nm;
@@ -589,11 +687,7 @@ impl ContactModel {
 /// [`Lumped8::from_rig`] (its pair, and the drive train) where it acts on a
 /// motor and a load. What the contact model cannot take is refused here with
 /// the element's name.
-fn pair_and_drive_train(
-    rig: &Rig,
-    mesh_name: &str,
-    tvms: &TvmsOptions,
-) -> Result<(Lumped6, Option<DriveTrain>), ContactError> {
+fn pair_and_drive_train(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Result<PairAndDriveTrain, ContactError> {
     let scene_error = |what: String| ContactError::Scene(rig.source().display().to_string(), what);
     let mesh = rig
         .mesh(mesh_name)
@@ -607,20 +701,34 @@ fn pair_and_drive_train(
                 b.name
             )));
         }
-        if let Support::Housing(h) = &b.support {
-            return Err(scene_error(format!(
-                "bearing `{}` sits on housing `{h}`: the contact model puts bearings on ground",
-                b.name
-            )));
-        }
     }
-    if let Some(h) = rig.housings().first() {
+    let housings = housings(rig, [&pl, &gl])?;
+    let d = rig.drive();
+    if !housings.is_empty() && (d.input_link != pl || d.load_link != gl) {
         return Err(scene_error(format!(
-            "housing `{}`: the contact model has no housings",
-            h.name
+            "housing `{}`: the contact model takes housings with the drive on the gears' links only",
+            housings[0].name
         )));
     }
-    let d = rig.drive();
+    if !housings.is_empty() {
+        // Statics and linearisation: each housing in series with its bearings
+        // (k_b k_h / (k_b + k_h) per direction) beside the bearings on ground.
+        let mut equivalent = [ground_support(rig, &pl)?, ground_support(rig, &gl)?];
+        let ground = (equivalent[0], equivalent[1]);
+        let series = |kb: f64, kh: f64| kb * kh / (kb + kh);
+        for h in &housings {
+            let e = &mut equivalent[h.gear];
+            e.kx_n_per_m += series(h.bearing.kx_n_per_m, h.ground.kx_n_per_m);
+            e.ky_n_per_m += series(h.bearing.ky_n_per_m, h.ground.ky_n_per_m);
+        }
+        if let Some(i) = (0..2).find(|&i| equivalent[i].kx_n_per_m <= 0.0 || equivalent[i].ky_n_per_m <= 0.0) {
+            return Err(scene_error(format!("link `{}` has no bearing", [&pl, &gl][i])));
+        }
+        let lumped =
+            crate::lumped::from_rig::lumped6_on_supports(rig, mesh_name, tvms, (equivalent[0], equivalent[1]))?;
+        return Ok((lumped, None, housings, ground));
+    }
+    let none = RadialSupport::isotropic(0.0, 0.0);
     if d.input_link == pl && d.load_link == gl {
         if let Some(c) = rig.couplings().first() {
             return Err(scene_error(format!(
@@ -634,7 +742,7 @@ fn pair_and_drive_train(
                 r.name, r.link
             )));
         }
-        return Ok((Lumped6::from_rig(rig, mesh_name, tvms)?, None));
+        return Ok((Lumped6::from_rig(rig, mesh_name, tvms)?, None, Vec::new(), (none, none)));
     }
     if d.input_link == pl || d.load_link == gl {
         return Err(scene_error(format!(
@@ -685,7 +793,94 @@ fn pair_and_drive_train(
         origins_m: (origin(&d.input_link), origin(&d.load_link)),
         lumped: lumped8.clone(),
     };
-    Ok((lumped8.pair, Some(train)))
+    Ok((lumped8.pair, Some(train), Vec::new(), (none, none)))
+}
+
+/// The pair's lumped model, the drive train, the housings and (with housings)
+/// the bearings on ground.
+type PairAndDriveTrain = (
+    Lumped6,
+    Option<DriveTrain>,
+    Vec<HousingBody>,
+    (RadialSupport, RadialSupport),
+);
+
+/// The sum of the linear bearings of `link` on ground (zero if none).
+fn ground_support(rig: &Rig, link: &str) -> Result<RadialSupport, ContactError> {
+    let mut s = RadialSupport::isotropic(0.0, 0.0);
+    for b in rig.bearings_on(link).filter(|b| b.support == Support::Ground) {
+        add_support(&mut s, crate::lumped::from_rig::linear_bearing(rig, b)?);
+    }
+    Ok(s)
+}
+
+/// Two supports side by side (parallel springs and dampers).
+fn add_support(to: &mut RadialSupport, one: RadialSupport) {
+    to.kx_n_per_m += one.kx_n_per_m;
+    to.ky_n_per_m += one.ky_n_per_m;
+    to.cx_n_s_per_m += one.cx_n_s_per_m;
+    to.cy_n_s_per_m += one.cy_n_s_per_m;
+}
+
+/// The scene's housings with the bearings of the gear links `gears` (pinion,
+/// gear) on them; a housing that carries none of them, or both gears, or a
+/// bearing of another link, is refused by name.
+fn housings(rig: &Rig, gears: [&str; 2]) -> Result<Vec<HousingBody>, ContactError> {
+    let scene_error = |what: String| ContactError::Scene(rig.source().display().to_string(), what);
+    if rig.housings().len() > MAX_HOUSINGS {
+        return Err(scene_error(format!(
+            "{} housings: the contact model takes {MAX_HOUSINGS} at most",
+            rig.housings().len()
+        )));
+    }
+    let mut out = Vec::new();
+    for h in rig.housings() {
+        let on: Vec<_> = rig
+            .bearings()
+            .iter()
+            .filter(|b| matches!(&b.support, Support::Housing(n) if *n == h.name || *n == h.link))
+            .collect();
+        let Some(first) = on.first() else {
+            return Err(scene_error(format!("housing `{}` carries no bearing", h.name)));
+        };
+        let Some(gear) = gears.iter().position(|g| *g == first.link) else {
+            return Err(scene_error(format!(
+                "bearing `{}` on housing `{}`: the contact model takes housings under the mesh's gears only",
+                first.name, h.name
+            )));
+        };
+        let mut bearing = RadialSupport::isotropic(0.0, 0.0);
+        for b in &on {
+            if b.link != first.link {
+                return Err(scene_error(format!(
+                    "housing `{}` carries bearings of `{}` and `{}`: the contact model takes one shaft per housing",
+                    h.name, first.link, b.link
+                )));
+            }
+            add_support(&mut bearing, crate::lumped::from_rig::linear_bearing(rig, b)?);
+        }
+        let origin_m = rig
+            .joints()
+            .iter()
+            .find(|j| j.child == h.link)
+            .map(|j| [j.origin_m.x, j.origin_m.y, j.origin_m.z])
+            .unwrap_or([0.0; 3]);
+        out.push(HousingBody {
+            name: h.name.clone(),
+            link: h.link.clone(),
+            origin_m,
+            mass_kg: h.mass_kg,
+            ground: RadialSupport {
+                kx_n_per_m: h.stiffness_n_per_m[0],
+                ky_n_per_m: h.stiffness_n_per_m[1],
+                cx_n_s_per_m: h.damping_n_s_per_m[0],
+                cy_n_s_per_m: h.damping_n_s_per_m[1],
+            },
+            gear,
+            bearing,
+        });
+    }
+    Ok(out)
 }
 
 fn pair(tp: u32, tg: u32, pinion_roll_m: f64, gear_roll_m: f64) -> ContactPair {

@@ -223,7 +223,7 @@ pub fn simulate_contact(
             }
         }
         let tr = Instant::now();
-        world.step(&forces.pinion, &forces.gear, &forces.rotors_nm);
+        world.step_with_housings(&forces.pinion, &forces.gear, &forces.rotors_nm, &forces.housings_n);
         stats.rapier_s += tr.elapsed().as_secs_f64();
         if opts.profile {
             let [b, n, s, _] = world.rapier_times_ms();

@@ -15,6 +15,8 @@
 //! With a drive train the motor and the load rotor are two more bodies, on
 //! their links' origins, that only turn about z (every translation and tilt
 //! locked; no collider), their coupling torques applied like the other forces.
+//! Housings are bodies that only translate in the plane (no collider), on the
+//! bearing and ground spring–dampers of [`super::model`].
 //!
 //! The convex pieces are the hulls of the involute part of each tooth (form to
 //! tip circle, `HULL_POINTS_PER_FLANK` points per flank, over the face width).
@@ -26,7 +28,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rapier3d_f64::prelude::*;
 
-use super::model::{ContactModel, PairState};
+use super::model::{ContactModel, PairState, MAX_HOUSINGS};
 use super::ContactError;
 
 /// Points per flank of a tooth's convex piece.
@@ -85,6 +87,8 @@ pub struct ContactWorld {
     rotors: Option<(RigidBodyHandle, RigidBodyHandle)>,
     /// Their cumulative angles.
     rotor_angles: (f64, f64),
+    /// Housing bodies and their links' origins (world), in the model's order.
+    housings: Vec<(RigidBodyHandle, [f64; 3])>,
     /// World angle of the mesh frame's x axis (the line of centres), rad.
     frame_rad: f64,
     origin: [f64; 3],
@@ -170,6 +174,19 @@ impl ContactWorld {
                 rotor(l8.load_inertia_kg_m2, train.origins_m.1),
             )
         });
+        let housings = model
+            .housings
+            .iter()
+            .map(|h| {
+                let rb = RigidBodyBuilder::dynamic()
+                    .translation(Vector::new(h.origin_m[0], h.origin_m[1], h.origin_m[2]))
+                    .locked_axes(LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED)
+                    .additional_mass_properties(MassProperties::new(Vector::ZERO, h.mass_kg, Vector::ZERO))
+                    .can_sleep(false)
+                    .build();
+                (bodies.insert(rb), h.origin_m)
+            })
+            .collect();
         let hook = ToothContactHook {
             colliders: (collider_handles[0], collider_handles[1]),
             calls: AtomicUsize::new(0),
@@ -191,6 +208,7 @@ impl ContactWorld {
             angles: (s.pinion[2], s.gear[2]),
             rotors,
             rotor_angles: (s.motor[0], s.load[0]),
+            housings,
             frame_rad: model.centre_line_rad,
             origin: model.origin_m,
         };
@@ -243,6 +261,13 @@ impl ContactWorld {
             }
             self.rotor_angles = (s.motor[0], s.load[0]);
         }
+        for (i, &(h, o)) in self.housings.iter().enumerate() {
+            let u = s.housings[i];
+            let (p, v) = (self.to_world([u[0], u[1]]), self.to_world([u[2], u[3]]));
+            let body = &mut self.bodies[h];
+            body.set_translation(Vector::new(o[0] + p[0], o[1] + p[1], o[2]), true);
+            body.set_linvel(Vector::new(v[0], v[1], 0.0), true);
+        }
     }
 
     /// Cumulative angle (in the mesh frame) of a body whose last read angle was `prev`.
@@ -284,6 +309,12 @@ impl ContactWorld {
             out.motor = [m, self.bodies[hm].angvel().z];
             out.load = [l, self.bodies[hl].angvel().z];
         }
+        for (i, &(h, o)) in self.housings.iter().enumerate() {
+            let body = &self.bodies[h];
+            let (t, lv) = (body.translation(), body.linvel());
+            let (p, v) = (self.to_mesh([t.x - o[0], t.y - o[1]]), self.to_mesh([lv.x, lv.y]));
+            out.housings[i] = [p[0], p[1], v[0], v[1]];
+        }
         out
     }
 
@@ -291,6 +322,23 @@ impl ContactWorld {
     /// torques τ_z to the motor and the load rotor (ignored without a drive
     /// train), and advances one time step.
     pub fn step(&mut self, pinion: &[f64; 3], gear: &[f64; 3], rotors_nm: &[f64; 2]) {
+        self.step_with_housings(pinion, gear, rotors_nm, &[[0.0; 2]; MAX_HOUSINGS]);
+    }
+
+    /// [`Self::step`] with forces (mesh frame) on the housings too.
+    pub fn step_with_housings(
+        &mut self,
+        pinion: &[f64; 3],
+        gear: &[f64; 3],
+        rotors_nm: &[f64; 2],
+        housings_n: &[[f64; 2]; MAX_HOUSINGS],
+    ) {
+        for (i, &(h, _)) in self.housings.iter().enumerate() {
+            let fw = self.to_world(housings_n[i]);
+            let body = &mut self.bodies[h];
+            body.reset_forces(false);
+            body.add_force(Vector::new(fw[0], fw[1], 0.0), false);
+        }
         if let Some((hm, hl)) = self.rotors {
             for (h, tau) in [(hm, rotors_nm[0]), (hl, rotors_nm[1])] {
                 let body = &mut self.bodies[h];

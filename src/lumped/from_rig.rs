@@ -58,7 +58,7 @@ fn body(rig: &Rig, link: &str) -> Result<GearBody, LumpedError> {
 }
 
 /// A linear, uncoupled bearing's stiffness and damping in x and y.
-fn linear_bearing(rig: &Rig, b: &Bearing) -> Result<RadialSupport, LumpedError> {
+pub(crate) fn linear_bearing(rig: &Rig, b: &Bearing) -> Result<RadialSupport, LumpedError> {
     let BearingStiffness::Linear(k) = &b.stiffness else {
         return Err(invalid(
             rig,
@@ -154,14 +154,40 @@ fn pair_params(
         link_of_gear(rig, &mesh.spec.pinion.name)?,
         link_of_gear(rig, &mesh.spec.gear.name)?,
     );
+    pair_params_on(rig, mesh, operating, params, (support(rig, pl)?, support(rig, gl)?))
+}
+
+/// The pair's parameters with the gears' supports (pinion, gear) given.
+fn pair_params_on(
+    rig: &Rig,
+    mesh: &Mesh,
+    operating: OperatingPoint,
+    params: MeshParams,
+    supports: (RadialSupport, RadialSupport),
+) -> Result<Lumped6Params, LumpedError> {
     Ok(Lumped6Params {
-        pinion: body(rig, pl)?,
-        gear: body(rig, gl)?,
-        pinion_support: support(rig, pl)?,
-        gear_support: support(rig, gl)?,
+        pinion: body(rig, link_of_gear(rig, &mesh.spec.pinion.name)?)?,
+        gear: body(rig, link_of_gear(rig, &mesh.spec.gear.name)?)?,
+        pinion_support: supports.0,
+        gear_support: supports.1,
         mesh: params,
         operating,
     })
+}
+
+/// The 6-DOF model of mesh `mesh_name` of `rig` with the gears' supports
+/// (pinion, gear) given instead of read from the bearings: the contact model's
+/// statics and linearisation where bearings sit on housings (each in series
+/// with its housing). The drive must act on the gears' links.
+pub(crate) fn lumped6_on_supports(
+    rig: &Rig,
+    mesh_name: &str,
+    tvms: &TvmsOptions,
+    supports: (RadialSupport, RadialSupport),
+) -> Result<Lumped6, LumpedError> {
+    let mesh = mesh_of(rig, mesh_name)?;
+    let (src, params, operating) = mesh_and_drive(rig, mesh, tvms)?;
+    Lumped6::new(pair_params_on(rig, mesh, operating, params, supports)?, src)
 }
 
 impl Lumped6 {

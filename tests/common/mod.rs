@@ -40,3 +40,34 @@ pub fn rms(v: impl Iterator<Item = f64>) -> f64 {
     let (s, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x * x, n + 1));
     (s / n as f64).sqrt()
 }
+
+/// The frequency (Hz) and amplitude of the largest Hann-windowed DTFT
+/// magnitude of `x` (sampled at `fs`, mean removed) within [`lo_hz`, `hi_hz`],
+/// searched on a `step_hz` grid: a zero-padded spectrum, finer than the
+/// record's 1/T, for the peak of a lightly damped line. The amplitude is
+/// scaled by the window's coherent gain (a bin-centred sinusoid of amplitude A
+/// reads A).
+pub fn hann_peak(x: &[f64], fs: f64, lo_hz: f64, hi_hz: f64, step_hz: f64) -> (f64, f64) {
+    let n = x.len();
+    let m = x.iter().sum::<f64>() / n as f64;
+    let w: Vec<f64> = (0..n)
+        .map(|i| (std::f64::consts::PI * i as f64 / n as f64).sin().powi(2))
+        .collect();
+    let gain: f64 = w.iter().sum();
+    let y: Vec<f64> = x.iter().zip(&w).map(|(v, wi)| (v - m) * wi).collect();
+    let magnitude = |f: f64| {
+        let (mut re, mut im) = (0.0, 0.0);
+        for (i, v) in y.iter().enumerate() {
+            let (s, c) = (std::f64::consts::TAU * f * i as f64 / fs).sin_cos();
+            re += v * c;
+            im -= v * s;
+        }
+        2.0 * re.hypot(im) / gain
+    };
+    let steps = ((hi_hz - lo_hz) / step_hz).ceil().max(1.0) as usize;
+    (0..=steps)
+        .map(|i| lo_hz + (hi_hz - lo_hz) * i as f64 / steps as f64)
+        .map(|f| (f, magnitude(f)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap()
+}

@@ -1,0 +1,131 @@
+//! The contact model with a bearing on a housing (issue 4 §2: "bearings as
+//! spring–dampers between shaft and housing"): rig A with the pinion's bearing
+//! on a planar housing mass on springs to ground, against closed forms (no
+//! planar lumped model has housings; lumped18's are spatial).
+
+mod common;
+
+use std::f64::consts::TAU;
+use std::path::Path;
+
+use geartwin::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
+use geartwin::scene::{self, Rig};
+
+/// Housing of the variant: 5 kg on 2e8 N/m (x and y) to ground.
+const HOUSING_KG: f64 = 5.0;
+const HOUSING_N_PER_M: f64 = 2e8;
+/// Rig A's pinion bearing, N/m (scene).
+const BEARING_N_PER_M: f64 = 1e8;
+/// Model sample rate (8 × rig A's 25.6 kHz).
+const FS: f64 = 204_800.0;
+
+/// Rig A with the pinion's bearing on the housing; `light` takes the
+/// bearing's and the housing's damping down 100× (8 and 5 N·s/m).
+fn rig_a_on_housing(light: bool) -> Rig {
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/rig_a.urdf");
+    let mut text = std::fs::read_to_string(&base).unwrap();
+    for (a, b) in [
+        (
+            r#"<link name="ground"/>"#,
+            r#"<link name="ground"/>
+  <link name="pinion_housing"/>
+  <joint name="pinion_housing_mount" type="fixed"><parent link="ground"/><child link="pinion_housing"/></joint>"#,
+        ),
+        (
+            r#"<bearing name="pinion_bearing" link="pinion" housing="ground""#,
+            r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg"
+             kx="2e8 N/m" ky="2e8 N/m" cx="500 N*s/m" cy="500 N*s/m"/>
+    <bearing name="pinion_bearing" link="pinion" housing="pinion_housing""#,
+        ),
+    ] {
+        assert!(text.contains(a), "rig_a.urdf has no `{a}`");
+        text = text.replace(a, b);
+    }
+    if light {
+        let a = r#"housing="pinion_housing"
+             kx="1e8 N/m" ky="1e8 N/m" cx="800 N*s/m" cy="800 N*s/m""#;
+        assert!(text.contains(a), "no `{a}`");
+        text = text.replace(a, &a.replace("800 N*s/m", "8 N*s/m"));
+        text = text.replace(r#"cx="500 N*s/m" cy="500 N*s/m""#, r#"cx="5 N*s/m" cy="5 N*s/m""#);
+    }
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("contact_housing_scenes");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("rig_a_pinion_housing_{light}.urdf"));
+    std::fs::write(&path, text).unwrap();
+    scene::load(&path).unwrap()
+}
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+#[test]
+fn a_bearing_on_a_housing_deflects_and_rings_as_the_series_chain_predicts() {
+    let options = ContactOptions {
+        corner_contact: false,
+        ..ContactOptions::default()
+    };
+    let light = ContactModel::from_rig(&rig_a_on_housing(true), "main", options).unwrap();
+    let model = ContactModel::from_rig(&rig_a_on_housing(false), "main", options).unwrap();
+    assert_eq!(model.housings.len(), 1);
+    assert_eq!(model.housings[0].gear, 0);
+    let m_p = model.lumped.params.pinion.mass_kg;
+
+    // Across the line of action (x) no mesh stiffness acts (frictionless rig A):
+    // pinion and housing are the chain ground–k_h–m_h–k_b–m_p, whose squared
+    // natural frequencies solve m_p m_h ω⁴ − (m_p (k_b + k_h) + m_h k_b) ω² +
+    // k_b k_h = 0. A 0.01 m/s kick across the LOA makes acc_x ring at both
+    // (with the scene's 800 N·s/m the upper mode, mostly the pinion on its
+    // bearing, has ζ = c ω / 2k ≈ 9 % and dies within 1 ms: hence the light
+    // damping, ζ < 0.1 %).
+    let (kb, kh, mh) = (BEARING_N_PER_M, HOUSING_N_PER_M, HOUSING_KG);
+    let (a, b, c) = (m_p * mh, m_p * (kb + kh) + mh * kb, kb * kh);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let modes_hz = [(b - disc) / (2.0 * a), (b + disc) / (2.0 * a)].map(|w2| w2.sqrt() / TAU);
+    eprintln!("closed-form chain modes {modes_hz:?} Hz (pinion {m_p} kg)");
+    let duration = 0.25;
+    let opts = ContactRunOptions {
+        settle_s: 0.0,
+        motion_rate_hz: 0.0,
+        start_rate_offset: [0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ..ContactRunOptions::new(duration, FS)
+    };
+    let run = simulate_contact(&light, &opts, &mut |_| {}).unwrap();
+    let acc_x = run.simulation.channel("acc_x").unwrap();
+    for f in modes_hz {
+        let (p, _) = common::hann_peak(acc_x, FS, 0.9 * f, 1.1 * f, 0.05);
+        eprintln!("chain mode {f:.2} Hz: acc_x peaks at {p:.2} Hz");
+        // The windowed peak of a damped line lies within a fraction of the
+        // resolution 1/T = 4 Hz of the undamped frequency (ζ < 0.1 %: the
+        // damped frequency is lower by ζ²/2, nothing): 1 Hz.
+        assert!((p - f).abs() < 1.0, "acc_x peak {p} Hz vs closed form {f} Hz");
+    }
+
+    // Along the LOA, under load: the pinion centre's static deflection is the
+    // mesh force over the series stiffness k_b k_h / (k_b + k_h) (the bearing
+    // on ground alone would give F / k_b, 1.5× less). Mean over 0.2 s after
+    // 0.1 s of settling, of the pinion's distance from its rest position (the
+    // motion trace's poses); F the mean mesh force.
+    let opts = ContactRunOptions {
+        motion_rate_hz: 10_000.0,
+        ..ContactRunOptions::new(0.2, FS)
+    };
+    let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
+    let force_n = mean(run.simulation.channel("mesh_force").unwrap());
+    let o = model.origin_m;
+    let shifts: Vec<f64> = run
+        .motion
+        .frames
+        .iter()
+        .map(|f| {
+            let p = f.poses[0].translation_m;
+            (p[0] - o[0]).hypot(p[1] - o[1])
+        })
+        .collect();
+    let (got, want) = (mean(&shifts), force_n * (kb + kh) / (kb * kh));
+    eprintln!("pinion static deflection {got:e} m, closed form {want:e} m (mesh force {force_n:.1} N)");
+    // 1 %: the deflection's ripple at the mesh harmonics averages out over the
+    // record; what remains is the friction-free mesh force's line of action
+    // tilting with the centres (~1e-4 rad) and the record's edges.
+    assert!((got / want - 1.0).abs() < 0.01, "deflection {got:e} vs {want:e} m");
+}
