@@ -9,7 +9,9 @@ use std::f64::consts::TAU;
 use std::path::Path;
 
 use geartwin::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
+use geartwin::lumped::{modes, static_equilibrium, Lumped18, LumpedModel, StaticOptions};
 use geartwin::scene::{self, Rig};
+use geartwin::stiffness::TvmsOptions;
 
 /// Housing of the variant: 5 kg on 2e8 N/m (x and y) to ground.
 const HOUSING_KG: f64 = 5.0;
@@ -128,4 +130,77 @@ fn a_bearing_on_a_housing_deflects_and_rings_as_the_series_chain_predicts() {
     // record; what remains is the friction-free mesh force's line of action
     // tilting with the centres (~1e-4 rad) and the record's edges.
     assert!((got / want - 1.0).abs() < 0.01, "deflection {got:e} vs {want:e} m");
+}
+
+#[test]
+fn seed003s_housings_hold_the_pinion_where_lumped18_does() {
+    // Seed 003: two bearings per shaft (1e9 N/m each), each on its own 20 kg
+    // housing on 1e9 N/m; symmetric about the gear plane (z = ±0.15 m), so
+    // lumped18's centre translations decouple from its tilts and its planar
+    // statics and modes are the contact model's (tilts locked).
+    let rig = scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/seed003_nonuniform.urdf")).unwrap();
+    let options = ContactOptions {
+        corner_contact: false,
+        ..ContactOptions::default()
+    };
+    let model = ContactModel::from_rig(&rig, "main", options).unwrap();
+    assert_eq!(model.housings.len(), 4);
+    let l18 = Lumped18::from_rig(&rig, "main", &TvmsOptions::default()).unwrap();
+    let names = l18.dof_names();
+    let at = |n: &str| names.iter().position(|d| d == n).unwrap();
+    let q18 = static_equilibrium(&l18, &StaticOptions::default()).unwrap().q;
+    let (x18, y18) = (q18[at("x_p")], q18[at("y_p")]);
+
+    // Across the LOA the pinion (29.62 kg) on its bearings (2 × 1e9 N/m) on
+    // its housings (2 × 20 kg on 2 × 1e9 N/m) is the chain of the first test;
+    // lumped18's eigen-analysis has both of its frequencies (within 0.01 %).
+    let m_p = model.lumped.params.pinion.mass_kg;
+    let (kb, kh, mh) = (2e9, 2e9, 40.0);
+    let (a, b, c) = (m_p * mh, m_p * (kb + kh) + mh * kb, kb * kh);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let chain_hz = [(b - disc) / (2.0 * a), (b + disc) / (2.0 * a)].map(|w2| w2.sqrt() / TAU);
+    let m18 = modes(&l18).unwrap();
+    for f in chain_hz {
+        let nearest = m18
+            .frequencies_hz
+            .iter()
+            .copied()
+            .min_by(|p, q| (p - f).abs().total_cmp(&(q - f).abs()))
+            .unwrap();
+        eprintln!("chain mode {f:.3} Hz: lumped18's nearest {nearest:.3} Hz");
+        assert!(
+            (nearest / f - 1.0).abs() < 1e-4,
+            "lumped18 {nearest} Hz vs chain {f} Hz"
+        );
+    }
+
+    // Under load the contact model's pinion sits where lumped18's statics put
+    // it: mean distance from rest over 0.1 s (26 mesh periods) after 0.1 s of
+    // settling, within 1 % (the mesh force's ripple averages out; measured
+    // below).
+    let opts = ContactRunOptions {
+        motion_rate_hz: 10_000.0,
+        ..ContactRunOptions::new(0.1, FS)
+    };
+    let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
+    let o = model.origin_m;
+    let shifts: Vec<f64> = run
+        .motion
+        .frames
+        .iter()
+        .map(|f| {
+            let p = f.poses[0].translation_m;
+            (p[0] - o[0]).hypot(p[1] - o[1])
+        })
+        .collect();
+    let (got, want) = (mean(&shifts), x18.hypot(y18));
+    eprintln!(
+        "seed 003 pinion deflection: contact {got:e} m, lumped18 statics {want:e} m ({} steps of {:.3} µs)",
+        run.stats.steps,
+        run.stats.time_step_s * 1e6
+    );
+    assert!(
+        (got / want - 1.0).abs() < 0.01,
+        "deflection {got:e} vs lumped18 {want:e} m"
+    );
 }

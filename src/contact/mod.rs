@@ -33,7 +33,9 @@
 //! 680.77 Hz). Rig A with its pinion bearing on a 5 kg housing
 //! (`tests/contact_housing.rs`): the chain's closed-form modes across the LOA
 //! 983.25 and 3473.73 Hz ring at 983.12 and 3473.41 Hz, and the static
-//! deflection along it is F (k_b + k_h)/(k_b k_h) within 1e-5. Refused with
+//! deflection along it is F (k_b + k_h)/(k_b k_h) within 1e-5; seed 003's
+//! four housings hold the pinion where lumped18's statics do (17.3511 vs
+//! 17.3507 µm). Refused with
 //! [`ContactError::Scene`] naming the element: Hertzian bearings, a housing
 //! under two shafts or with a drive train, bearings on the rotors, couplings
 //! other than motor–pinion and gear–load (or any coupling when the drive acts
