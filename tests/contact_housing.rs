@@ -8,7 +8,7 @@ mod common;
 use std::f64::consts::TAU;
 use std::path::Path;
 
-use geartwin::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
+use geartwin::contact::{simulate_contact, ContactModel, ContactOptions, ContactRun, ContactRunOptions};
 use geartwin::lumped::{modes, static_equilibrium, Lumped18, LumpedModel, StaticOptions};
 use geartwin::scene::{self, Rig};
 use geartwin::stiffness::TvmsOptions;
@@ -61,6 +61,30 @@ fn mean(x: &[f64]) -> f64 {
     x.iter().sum::<f64>() / x.len() as f64
 }
 
+/// Natural frequencies (Hz) of the chain ground–k_h–m_h–k_b–m_p: the roots
+/// of m_p m_h ω⁴ − (m_p (k_b + k_h) + m_h k_b) ω² + k_b k_h = 0.
+fn chain_modes_hz(m_p: f64, kb: f64, mh: f64, kh: f64) -> [f64; 2] {
+    let (a, b, c) = (m_p * mh, m_p * (kb + kh) + mh * kb, kb * kh);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    [(b - disc) / (2.0 * a), (b + disc) / (2.0 * a)].map(|w2| w2.sqrt() / TAU)
+}
+
+/// Mean distance of the pinion's centre from its rest position over a run's
+/// motion frames, m.
+fn mean_pinion_deflection_m(model: &ContactModel, run: &ContactRun) -> f64 {
+    let o = model.origin_m;
+    let shifts: Vec<f64> = run
+        .motion
+        .frames
+        .iter()
+        .map(|f| {
+            let p = f.poses[0].translation_m;
+            (p[0] - o[0]).hypot(p[1] - o[1])
+        })
+        .collect();
+    mean(&shifts)
+}
+
 #[test]
 fn a_bearing_on_a_housing_deflects_and_rings_as_the_series_chain_predicts() {
     let options = ContactOptions {
@@ -74,16 +98,12 @@ fn a_bearing_on_a_housing_deflects_and_rings_as_the_series_chain_predicts() {
     let m_p = model.lumped.params.pinion.mass_kg;
 
     // Across the line of action (x) no mesh stiffness acts (frictionless rig A):
-    // pinion and housing are the chain ground–k_h–m_h–k_b–m_p, whose squared
-    // natural frequencies solve m_p m_h ω⁴ − (m_p (k_b + k_h) + m_h k_b) ω² +
-    // k_b k_h = 0. A 0.01 m/s kick across the LOA makes acc_x ring at both
+    // pinion and housing are the chain of `chain_modes_hz`. A 0.01 m/s kick across the LOA makes acc_x ring at both
     // (with the scene's 800 N·s/m the upper mode, mostly the pinion on its
     // bearing, has ζ = c ω / 2k ≈ 9 % and dies within 1 ms: hence the light
     // damping, ζ < 0.1 %).
     let (kb, kh, mh) = (BEARING_N_PER_M, HOUSING_N_PER_M, HOUSING_KG);
-    let (a, b, c) = (m_p * mh, m_p * (kb + kh) + mh * kb, kb * kh);
-    let disc = (b * b - 4.0 * a * c).sqrt();
-    let modes_hz = [(b - disc) / (2.0 * a), (b + disc) / (2.0 * a)].map(|w2| w2.sqrt() / TAU);
+    let modes_hz = chain_modes_hz(m_p, kb, mh, kh);
     eprintln!("closed-form chain modes {modes_hz:?} Hz (pinion {m_p} kg)");
     let duration = 0.25;
     let opts = ContactRunOptions {
@@ -114,17 +134,7 @@ fn a_bearing_on_a_housing_deflects_and_rings_as_the_series_chain_predicts() {
     };
     let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
     let force_n = mean(run.simulation.channel("mesh_force").unwrap());
-    let o = model.origin_m;
-    let shifts: Vec<f64> = run
-        .motion
-        .frames
-        .iter()
-        .map(|f| {
-            let p = f.poses[0].translation_m;
-            (p[0] - o[0]).hypot(p[1] - o[1])
-        })
-        .collect();
-    let (got, want) = (mean(&shifts), force_n * (kb + kh) / (kb * kh));
+    let (got, want) = (mean_pinion_deflection_m(&model, &run), force_n * (kb + kh) / (kb * kh));
     eprintln!("pinion static deflection {got:e} m, closed form {want:e} m (mesh force {force_n:.1} N)");
     // 1 %: the deflection's ripple at the mesh harmonics averages out over the
     // record; what remains is the friction-free mesh force's line of action
@@ -155,10 +165,7 @@ fn seed003s_housings_hold_the_pinion_where_lumped18_does() {
     // its housings (2 × 20 kg on 2 × 1e9 N/m) is the chain of the first test;
     // lumped18's eigen-analysis has both of its frequencies (within 0.01 %).
     let m_p = model.lumped.params.pinion.mass_kg;
-    let (kb, kh, mh) = (2e9, 2e9, 40.0);
-    let (a, b, c) = (m_p * mh, m_p * (kb + kh) + mh * kb, kb * kh);
-    let disc = (b * b - 4.0 * a * c).sqrt();
-    let chain_hz = [(b - disc) / (2.0 * a), (b + disc) / (2.0 * a)].map(|w2| w2.sqrt() / TAU);
+    let chain_hz = chain_modes_hz(m_p, 2e9, 40.0, 2e9);
     let m18 = modes(&l18).unwrap();
     for f in chain_hz {
         let nearest = m18
@@ -183,17 +190,7 @@ fn seed003s_housings_hold_the_pinion_where_lumped18_does() {
         ..ContactRunOptions::new(0.1, FS)
     };
     let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
-    let o = model.origin_m;
-    let shifts: Vec<f64> = run
-        .motion
-        .frames
-        .iter()
-        .map(|f| {
-            let p = f.poses[0].translation_m;
-            (p[0] - o[0]).hypot(p[1] - o[1])
-        })
-        .collect();
-    let (got, want) = (mean(&shifts), x18.hypot(y18));
+    let (got, want) = (mean_pinion_deflection_m(&model, &run), x18.hypot(y18));
     eprintln!(
         "seed 003 pinion deflection: contact {got:e} m, lumped18 statics {want:e} m ({} steps of {:.3} µs)",
         run.stats.steps,
