@@ -309,26 +309,6 @@ fn what_the_contact_model_cannot_take_is_refused_by_name() {
     );
     let what = scene_error(&shared);
     assert!(what.contains("housing `frame`"), "{what}");
-    // Housings with a drive train (seed 002 with its pinion bearing on one).
-    let seed002 = variant(
-        &scene_path("seed002_mohammed.urdf"),
-        "seed002_housing",
-        &[
-            (
-                r#"<link name="ground"/>"#,
-                r#"<link name="ground"/>
-  <link name="pinion_housing"/>
-  <joint name="housing_mount" type="fixed"><parent link="ground"/><child link="pinion_housing"/></joint>"#,
-            ),
-            (
-                r#"<bearing name="input_bearing" link="pinion""#,
-                r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg" kx="1e9 N/m" ky="1e9 N/m" cx="1e3 N*s/m" cy="1e3 N*s/m"/>
-    <bearing name="input_bearing" link="pinion" housing="pinion_housing""#,
-            ),
-        ],
-    );
-    let what = scene_error(&seed002);
-    assert!(what.contains("housing `pinion_housing`"), "{what}");
     // A coupling with the drive on the gears' links: no rotor to put it on.
     let coupled = variant(
         &rig_a,

@@ -21,40 +21,53 @@ const BEARING_N_PER_M: f64 = 1e8;
 /// Model sample rate (8 × rig A's 25.6 kHz).
 const FS: f64 = 204_800.0;
 
-/// Rig A with the pinion's bearing on the housing; `light` takes the
-/// bearing's and the housing's damping down 100× (8 and 5 N·s/m).
-fn rig_a_on_housing(light: bool) -> Rig {
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/rig_a.urdf");
-    let mut text = std::fs::read_to_string(&base).unwrap();
-    for (a, b) in [
-        (
-            r#"<link name="ground"/>"#,
-            r#"<link name="ground"/>
+/// The link and fixed joint of a housing named `pinion_housing`, after the
+/// ground link.
+const HOUSING_LINK: (&str, &str) = (
+    r#"<link name="ground"/>"#,
+    r#"<link name="ground"/>
   <link name="pinion_housing"/>
   <joint name="pinion_housing_mount" type="fixed"><parent link="ground"/><child link="pinion_housing"/></joint>"#,
-        ),
-        (
-            r#"<bearing name="pinion_bearing" link="pinion" housing="ground""#,
-            r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg"
-             kx="2e8 N/m" ky="2e8 N/m" cx="500 N*s/m" cy="500 N*s/m"/>
-    <bearing name="pinion_bearing" link="pinion" housing="pinion_housing""#,
-        ),
-    ] {
-        assert!(text.contains(a), "rig_a.urdf has no `{a}`");
+);
+
+/// Scene `file` of `scenes/` with text replacements, written under the target
+/// directory as `name`.
+fn scene_variant(file: &str, name: &str, replace: &[(&str, &str)]) -> Rig {
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(file);
+    let mut text = std::fs::read_to_string(&base).unwrap();
+    for (a, b) in replace {
+        assert!(text.contains(a), "{file} has no `{a}`");
         text = text.replace(a, b);
-    }
-    if light {
-        let a = r#"housing="pinion_housing"
-             kx="1e8 N/m" ky="1e8 N/m" cx="800 N*s/m" cy="800 N*s/m""#;
-        assert!(text.contains(a), "no `{a}`");
-        text = text.replace(a, &a.replace("800 N*s/m", "8 N*s/m"));
-        text = text.replace(r#"cx="500 N*s/m" cy="500 N*s/m""#, r#"cx="5 N*s/m" cy="5 N*s/m""#);
     }
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("contact_housing_scenes");
     std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("rig_a_pinion_housing_{light}.urdf"));
+    let path = dir.join(format!("{name}.urdf"));
     std::fs::write(&path, text).unwrap();
     scene::load(&path).unwrap()
+}
+
+/// Rig A with the pinion's bearing on the housing; `light` takes the
+/// bearing's and the housing's damping down 100× (8 and 5 N·s/m).
+fn rig_a_on_housing(light: bool) -> Rig {
+    let (c_b, c_h) = if light { ("8", "5") } else { ("800", "500") };
+    let housing = format!(
+        r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg"
+             kx="2e8 N/m" ky="2e8 N/m" cx="{c_h} N*s/m" cy="{c_h} N*s/m"/>
+    <bearing name="pinion_bearing" link="pinion" housing="pinion_housing"
+             kx="1e8 N/m" ky="1e8 N/m" cx="{c_b} N*s/m" cy="{c_b} N*s/m"/>"#
+    );
+    scene_variant(
+        "rig_a.urdf",
+        &format!("rig_a_pinion_housing_{light}"),
+        &[
+            HOUSING_LINK,
+            (
+                r#"<bearing name="pinion_bearing" link="pinion" housing="ground"
+             kx="1e8 N/m" ky="1e8 N/m" cx="800 N*s/m" cy="800 N*s/m"/>"#,
+                &housing,
+            ),
+        ],
+    )
 }
 
 fn mean(x: &[f64]) -> f64 {
@@ -200,4 +213,42 @@ fn seed003s_housings_hold_the_pinion_where_lumped18_does() {
         (got / want - 1.0).abs() < 0.01,
         "deflection {got:e} vs lumped18 {want:e} m"
     );
+}
+
+#[test]
+fn a_housing_under_a_drive_train_carries_the_series_deflection() {
+    // Seed 002 (motor and load on couplings) with its pinion bearing (6e8 N/m)
+    // on a 5 kg housing on 1e9 N/m: the pinion's mean deflection is the mesh
+    // force over the series stiffness, within 1 % as on rig A (the friction's
+    // force across the LOA, μ = 0.06, adds at most √(1 + μ²) − 1 = 0.2 % to
+    // the distance; measured 0.09 %).
+    let rig = scene_variant(
+        "seed002_mohammed.urdf",
+        "seed002_pinion_housing",
+        &[
+            HOUSING_LINK,
+            (
+                r#"<bearing name="input_bearing" link="pinion""#,
+                r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg" kx="1e9 N/m" ky="1e9 N/m" cx="1e3 N*s/m" cy="1e3 N*s/m"/>
+    <bearing name="input_bearing" link="pinion" housing="pinion_housing""#,
+            ),
+        ],
+    );
+    let options = ContactOptions {
+        corner_contact: false,
+        ..ContactOptions::default()
+    };
+    let model = ContactModel::from_rig(&rig, "main", options).unwrap();
+    assert!(model.drive_train.is_some());
+    assert_eq!(model.housings.len(), 1);
+    let opts = ContactRunOptions {
+        motion_rate_hz: 10_000.0,
+        ..ContactRunOptions::new(0.1, FS)
+    };
+    let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
+    let force_n = mean(run.simulation.channel("mesh_force").unwrap());
+    let (kb, kh) = (6e8, 1e9);
+    let (got, want) = (mean_pinion_deflection_m(&model, &run), force_n * (kb + kh) / (kb * kh));
+    eprintln!("seed 002 pinion deflection {got:e} m, closed form {want:e} m (mesh force {force_n:.1} N)");
+    assert!((got / want - 1.0).abs() < 0.01, "deflection {got:e} vs {want:e} m");
 }

@@ -37,7 +37,7 @@
 //! four housings hold the pinion where lumped18's statics do (17.3511 vs
 //! 17.3507 µm). Refused with
 //! [`ContactError::Scene`] naming the element: Hertzian bearings, a housing
-//! under two shafts or with a drive train, bearings on the rotors, couplings
+//! under two shafts, bearings on the rotors, couplings
 //! other than motor–pinion and gear–load (or any coupling when the drive acts
 //! on the gears), extra inertias on links without a body, a drive on one
 //! gear's link and a rotor on the other side.

@@ -704,31 +704,25 @@ fn pair_and_drive_train(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Resul
     }
     let housings = housings(rig, [&pl, &gl])?;
     let d = rig.drive();
-    if !housings.is_empty() && (d.input_link != pl || d.load_link != gl) {
-        return Err(scene_error(format!(
-            "housing `{}`: the contact model takes housings with the drive on the gears' links only",
-            housings[0].name
-        )));
-    }
+    // With housings, the statics and linearisation take each housing in series
+    // with its bearings (k_b k_h / (k_b + k_h) per direction) beside the
+    // bearings on ground; the forces take the bearings on ground alone.
+    let none = RadialSupport::isotropic(0.0, 0.0);
+    let mut ground = (none, none);
+    let mut equivalent = None;
     if !housings.is_empty() {
-        // Statics and linearisation: each housing in series with its bearings
-        // (k_b k_h / (k_b + k_h) per direction) beside the bearings on ground.
-        let mut equivalent = [ground_support(rig, &pl)?, ground_support(rig, &gl)?];
-        let ground = (equivalent[0], equivalent[1]);
+        let mut e = [ground_support(rig, &pl)?, ground_support(rig, &gl)?];
+        ground = (e[0], e[1]);
         let series = |kb: f64, kh: f64| kb * kh / (kb + kh);
         for h in &housings {
-            let e = &mut equivalent[h.gear];
-            e.kx_n_per_m += series(h.bearing.kx_n_per_m, h.ground.kx_n_per_m);
-            e.ky_n_per_m += series(h.bearing.ky_n_per_m, h.ground.ky_n_per_m);
+            e[h.gear].kx_n_per_m += series(h.bearing.kx_n_per_m, h.ground.kx_n_per_m);
+            e[h.gear].ky_n_per_m += series(h.bearing.ky_n_per_m, h.ground.ky_n_per_m);
         }
-        if let Some(i) = (0..2).find(|&i| equivalent[i].kx_n_per_m <= 0.0 || equivalent[i].ky_n_per_m <= 0.0) {
+        if let Some(i) = (0..2).find(|&i| e[i].kx_n_per_m <= 0.0 || e[i].ky_n_per_m <= 0.0) {
             return Err(scene_error(format!("link `{}` has no bearing", [&pl, &gl][i])));
         }
-        let lumped =
-            crate::lumped::from_rig::lumped6_on_supports(rig, mesh_name, tvms, (equivalent[0], equivalent[1]))?;
-        return Ok((lumped, None, housings, ground));
+        equivalent = Some((e[0], e[1]));
     }
-    let none = RadialSupport::isotropic(0.0, 0.0);
     if d.input_link == pl && d.load_link == gl {
         if let Some(c) = rig.couplings().first() {
             return Err(scene_error(format!(
@@ -742,7 +736,11 @@ fn pair_and_drive_train(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Resul
                 r.name, r.link
             )));
         }
-        return Ok((Lumped6::from_rig(rig, mesh_name, tvms)?, None, Vec::new(), (none, none)));
+        let lumped = match equivalent {
+            Some(e) => crate::lumped::from_rig::lumped6_on_supports(rig, mesh_name, tvms, e)?,
+            None => Lumped6::from_rig(rig, mesh_name, tvms)?,
+        };
+        return Ok((lumped, None, housings, ground));
     }
     if d.input_link == pl || d.load_link == gl {
         return Err(scene_error(format!(
@@ -780,7 +778,10 @@ fn pair_and_drive_train(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Resul
             )));
         }
     }
-    let lumped8 = Lumped8::from_rig(rig, mesh_name, tvms)?;
+    let lumped8 = match equivalent {
+        Some(e) => crate::lumped::from_rig::lumped8_on_supports(rig, mesh_name, tvms, e)?,
+        None => Lumped8::from_rig(rig, mesh_name, tvms)?,
+    };
     let origin = |link: &str| {
         rig.joints()
             .iter()
@@ -793,7 +794,7 @@ fn pair_and_drive_train(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Resul
         origins_m: (origin(&d.input_link), origin(&d.load_link)),
         lumped: lumped8.clone(),
     };
-    Ok((lumped8.pair, Some(train), Vec::new(), (none, none)))
+    Ok((lumped8.pair, Some(train), housings, ground))
 }
 
 /// The pair's lumped model, the drive train, the housings and (with housings)

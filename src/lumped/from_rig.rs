@@ -254,20 +254,45 @@ impl Lumped8 {
     /// The 8-DOF model of mesh `mesh_name` of `rig`: the drive's input link is
     /// the motor, its load link the load, each joined to its gear by a coupling.
     pub fn from_rig(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Result<Self, LumpedError> {
-        let mesh = mesh_of(rig, mesh_name)?;
-        let pl = link_of_gear(rig, &mesh.spec.pinion.name)?;
-        let gl = link_of_gear(rig, &mesh.spec.gear.name)?;
-        let train = drive_train(rig, pl, gl)?;
-        let (src, params, operating) = mesh_and_drive(rig, mesh, tvms)?;
-        let params = Lumped8Params {
-            pair: pair_params(rig, mesh, operating, params)?,
-            motor_inertia_kg_m2: train.motor_inertia_kg_m2,
-            load_inertia_kg_m2: train.load_inertia_kg_m2,
-            input_coupling: train.input_coupling,
-            output_coupling: train.output_coupling,
-        };
-        Lumped8::new(params, src)
+        lumped8_with(rig, mesh_name, tvms, None)
     }
+}
+
+/// The 8-DOF model of mesh `mesh_name` of `rig` with the gears' supports
+/// (pinion, gear) given instead of read from the bearings (as
+/// [`lumped6_on_supports`]).
+pub(crate) fn lumped8_on_supports(
+    rig: &Rig,
+    mesh_name: &str,
+    tvms: &TvmsOptions,
+    supports: (RadialSupport, RadialSupport),
+) -> Result<Lumped8, LumpedError> {
+    lumped8_with(rig, mesh_name, tvms, Some(supports))
+}
+
+fn lumped8_with(
+    rig: &Rig,
+    mesh_name: &str,
+    tvms: &TvmsOptions,
+    supports: Option<(RadialSupport, RadialSupport)>,
+) -> Result<Lumped8, LumpedError> {
+    let mesh = mesh_of(rig, mesh_name)?;
+    let pl = link_of_gear(rig, &mesh.spec.pinion.name)?;
+    let gl = link_of_gear(rig, &mesh.spec.gear.name)?;
+    let train = drive_train(rig, pl, gl)?;
+    let (src, params, operating) = mesh_and_drive(rig, mesh, tvms)?;
+    let pair = match supports {
+        Some(s) => pair_params_on(rig, mesh, operating, params, s)?,
+        None => pair_params(rig, mesh, operating, params)?,
+    };
+    let params = Lumped8Params {
+        pair,
+        motor_inertia_kg_m2: train.motor_inertia_kg_m2,
+        load_inertia_kg_m2: train.load_inertia_kg_m2,
+        input_coupling: train.input_coupling,
+        output_coupling: train.output_coupling,
+    };
+    Lumped8::new(params, src)
 }
 
 /// Two bearings' axial positions and payloads, ordered axially; any other
