@@ -114,7 +114,7 @@ pub const MAX_HOUSINGS: usize = 4;
 /// and the bearings between it and the gears.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HousingBody {
-    /// The scene's housing name and its link.
+    /// The scene's housing name.
     pub name: String,
     /// The housing's link (its pose).
     pub link: String,
@@ -124,7 +124,7 @@ pub struct HousingBody {
     pub mass_kg: f64,
     /// Springs and dampers to ground (x across the LOA, y along it).
     pub ground: RadialSupport,
-    /// The gear (0 pinion, 1 gear) its bearings carry and their sum.
+    /// The gear (0 pinion, 1 gear) whose bearings it carries.
     pub gear: usize,
     /// The bearings between that gear and this housing, summed.
     pub bearing: RadialSupport,
