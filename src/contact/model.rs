@@ -26,6 +26,15 @@
 //! - drive: the input torque on the pinion, the balanced load torque on the
 //!   gear, both +z (against the gear's rotation), and the speed regulation of
 //!   the lumped models on the rigid rotation (`SpeedGovernor`).
+//!
+//! With a drive train ([`DriveTrain`]: the scene's drive on a motor and a load
+//! link, each on a torsional coupling to its gear's link) the parameters are
+//! those of [`Lumped8::from_rig`] instead, and the drive acts as in the 8-DOF
+//! model (seed 002's models 2–3): the input torque T_p on the motor rotor, the
+//! balanced load torque on the load rotor, the coupling torques
+//! τ_1 = k_1 (θ_m − θ_p) + c_1 (θ̇_m − θ̇_p) on the pinion (−τ_1 on the motor) and
+//! τ_2 = k_2 (θ_l − θ_g) + c_2 (θ̇_l − θ̇_g) on the gear (−τ_2 on the load), and
+//! the 8-DOF model's speed regulation on the rigid rotation of all four.
 
 use std::f64::consts::PI;
 
@@ -33,8 +42,8 @@ use super::flank::{ContactKind, FlankContact, MeshFlanks, Pose2};
 use super::ContactError;
 use crate::gear::ContactPair;
 use crate::lumped::pair_table::PairTable;
-use crate::lumped::{Lumped6, StiffnessSource};
-use crate::scene::Rig;
+use crate::lumped::{Lumped6, Lumped8, RadialSupport, StiffnessSource};
+use crate::scene::{BearingStiffness, Rig, Support};
 use crate::stiffness::{MeshStiffness, TvmsOptions};
 
 /// Roll-length margin of the closed-form pair selection, m: beyond the active
@@ -88,6 +97,37 @@ pub struct PairState {
     pub gear: [f64; 3],
     /// Gear velocity.
     pub gear_rate: [f64; 3],
+    /// Motor rotor: cumulative angle (rad) and rate (rad/s), in the pinion's
+    /// sense (zero without a [`DriveTrain`]).
+    pub motor: [f64; 2],
+    /// Load rotor: cumulative angle and rate, in the gear's sense.
+    pub load: [f64; 2],
+    /// Housings' displacements from rest and velocities in the mesh frame
+    /// (x, y, ẋ, ẏ; m, m/s), in [`ContactModel::housings`] order (zero beyond).
+    pub housings: [[f64; 4]; MAX_HOUSINGS],
+}
+
+/// Most housings a contact model takes.
+pub const MAX_HOUSINGS: usize = 4;
+
+/// A housing (a planar mass on springs to ground, the scene's `<housing>`)
+/// and the bearings between it and the gears.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HousingBody {
+    /// The scene's housing name.
+    pub name: String,
+    /// The housing's link (its pose).
+    pub link: String,
+    /// World position of the housing link's origin, m.
+    pub origin_m: [f64; 3],
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Springs and dampers to ground (x across the LOA, y along it).
+    pub ground: RadialSupport,
+    /// The gear (0 pinion, 1 gear) whose bearings it carries.
+    pub gear: usize,
+    /// The bearings between that gear and this housing, summed.
+    pub bearing: RadialSupport,
 }
 
 /// One tooth contact carrying load.
@@ -116,6 +156,11 @@ pub struct PairForces {
     pub gear: [f64; 3],
     /// Total normal mesh force (drive flanks positive, coast negative), N.
     pub mesh_force_n: f64,
+    /// Torque on the motor rotor and on the load rotor, N·m (zero without a
+    /// [`DriveTrain`]).
+    pub rotors_nm: [f64; 2],
+    /// Forces on the housings (mesh frame), N.
+    pub housings_n: [[f64; 2]; MAX_HOUSINGS],
     /// The loaded contacts.
     pub contacts: Vec<LoadedToothContact>,
 }
@@ -147,13 +192,33 @@ pub struct ContactModel {
     /// Options.
     pub options: ContactOptions,
     has_deviations: (bool, bool),
+    /// Motor and load on torsional couplings (None: the drive acts on the gears' links).
+    pub drive_train: Option<DriveTrain>,
+    /// Housings carrying bearings (empty: every bearing on ground).
+    pub housings: Vec<HousingBody>,
+    /// With housings: the bearings on ground of the pinion and of the gear
+    /// (the lumped model's supports are then the series equivalents).
+    ground_supports: (RadialSupport, RadialSupport),
+}
+
+/// The motor and the load of a rig whose drive acts on them, each joined to its
+/// gear's link by a torsional coupling (the 8-DOF lumped model's topology).
+#[derive(Debug, Clone)]
+pub struct DriveTrain {
+    /// The 8-DOF lumped model of the same rig: the source of the rotors'
+    /// inertias, the couplings, the drive and the speed regulation.
+    pub lumped: Lumped8,
+    /// Motor and load link names.
+    pub links: (String, String),
+    /// World positions of the motor's and the load's link origins, m.
+    pub origins_m: ([f64; 3], [f64; 3]),
 }
 
 impl ContactModel {
     /// The contact model of mesh `mesh_name` of `rig`.
     pub fn from_rig(rig: &Rig, mesh_name: &str, options: ContactOptions) -> Result<Self, ContactError> {
         let tvms = TvmsOptions::default();
-        let lumped = Lumped6::from_rig(rig, mesh_name, &tvms)?;
+        let (lumped, drive_train, housings, ground_supports) = pair_and_drive_train(rig, mesh_name, &tvms)?;
         let StiffnessSource::Tvms(ms) = &lumped.mesh.stiffness else {
             return Err(ContactError::Invalid("the mesh has no TVMS tables".into()));
         };
@@ -231,6 +296,9 @@ impl ContactModel {
             options,
             has_deviations,
             stiffness,
+            drive_train,
+            housings,
+            ground_supports,
         })
     }
 
@@ -239,8 +307,18 @@ impl ContactModel {
     /// frequency error (ωΔt)²/24 stays below 0.2 % on the highest mode and below
     /// 0.01 % on the modes under the fifth mesh harmonic).
     pub fn physics_time_step_s(&self) -> Result<f64, ContactError> {
-        let m = crate::lumped::modes(&self.lumped)?;
-        let f_max = m.frequencies_hz.iter().copied().fold(0.0, f64::max);
+        let m = match &self.drive_train {
+            Some(d) => crate::lumped::modes(&d.lumped)?,
+            None => crate::lumped::modes(&self.lumped)?,
+        };
+        // The housings' rows of the stiffness matrix bound their modes
+        // (Gershgorin: ω² ≤ Σ_j |K_ij| / m_i, twice the bearing plus the ground).
+        let housing_hz = self.housings.iter().map(|h| {
+            let k = (2.0 * h.bearing.kx_n_per_m + h.ground.kx_n_per_m)
+                .max(2.0 * h.bearing.ky_n_per_m + h.ground.ky_n_per_m);
+            (k / h.mass_kg).sqrt() / (2.0 * PI)
+        });
+        let f_max = m.frequencies_hz.iter().copied().chain(housing_hz).fold(0.0, f64::max);
         if f_max <= 0.0 {
             return Err(ContactError::Invalid("the model has no elastic mode".into()));
         }
@@ -314,6 +392,63 @@ impl ContactModel {
                 -omega * t / ratio + q[5],
             ],
             gear_rate: [vg[0], vg[1], -omega / ratio + v[5]],
+            motor: match (q.get(6), v.get(6)) {
+                (Some(qm), Some(vm)) => [omega * t + qm, omega + vm],
+                _ => [0.0; 2],
+            },
+            load: match (q.get(7), v.get(7)) {
+                (Some(ql), Some(vl)) => [-omega * t / ratio + ql, -omega / ratio + vl],
+                _ => [0.0; 2],
+            },
+            housings: self.housings_at_rest_of(q, v),
+        }
+    }
+
+    /// The housings' displacements (mesh frame) where their springs balance
+    /// the bearings' at gear displacements q (lumped coordinates, LOA frame):
+    /// k_b (u − u_h) = k_h u_h per direction, u_h = k_b u / (k_b + k_h); the
+    /// same of the velocities.
+    fn housings_at_rest_of(&self, q: &[f64], v: &[f64]) -> [[f64; 4]; MAX_HOUSINGS] {
+        let (xh, yh) = self.loa_frame;
+        let mut out = [[0.0; 4]; MAX_HOUSINGS];
+        for (h, o) in self.housings.iter().zip(out.iter_mut()) {
+            let at = 3 * h.gear;
+            let share = |kb: f64, kh: f64| kb / (kb + kh);
+            let (sx, sy) = (
+                share(h.bearing.kx_n_per_m, h.ground.kx_n_per_m),
+                share(h.bearing.ky_n_per_m, h.ground.ky_n_per_m),
+            );
+            let (x, y, vx, vy) = (sx * q[at], sy * q[at + 1], sx * v[at], sy * v[at + 1]);
+            *o = [
+                x * xh[0] + y * yh[0],
+                x * xh[1] + y * yh[1],
+                vx * xh[0] + vy * yh[0],
+                vx * xh[1] + vy * yh[1],
+            ];
+        }
+        out
+    }
+
+    /// The rotors' lumped coordinates (θ_m, θ_l) and rates of a state at time t
+    /// (relative to the nominal rotation, as the 8-DOF model's q₆, q₇).
+    pub fn rotor_coordinates(&self, t: f64, s: &PairState) -> ([f64; 2], [f64; 2]) {
+        let omega = self.lumped.params.operating.pinion_speed_rad_s;
+        let ratio = self.stiffness.geometry.gear.base_radius_m / self.stiffness.geometry.pinion.base_radius_m;
+        (
+            [s.motor[0] - omega * t, s.load[0] + omega * t / ratio],
+            [s.motor[1] - omega, s.load[1] + omega / ratio],
+        )
+    }
+
+    /// The state (q, q̇) of the lumped model the parameters come from (6-DOF, or
+    /// 8-DOF with a drive train) at time t.
+    pub fn lumped_state(&self, t: f64, s: &PairState) -> Vec<f64> {
+        let (q, v) = self.lumped_coordinates(t, s);
+        if self.drive_train.is_some() {
+            let (qr, vr) = self.rotor_coordinates(t, s);
+            q.iter().chain(&qr).chain(&v).chain(&vr).copied().collect()
+        } else {
+            q.iter().chain(v.iter()).copied().collect()
         }
     }
 
@@ -391,6 +526,8 @@ impl ContactModel {
         out.pinion = [0.0; 3];
         out.gear = [0.0; 3];
         out.mesh_force_n = 0.0;
+        out.rotors_nm = [0.0; 2];
+        out.housings_n = [[0.0; 2]; MAX_HOUSINGS];
         out.contacts.clear();
         self.tooth_forces(s, drive, coast, out);
         self.support_and_drive(t, s, out);
@@ -473,24 +610,278 @@ impl ContactModel {
         let params = &self.lumped.params;
         let (xh, yh) = self.loa_frame;
         let (q, v) = self.lumped_coordinates(t, s);
+        let supports = if self.housings.is_empty() {
+            (&params.pinion_support, &params.gear_support)
+        } else {
+            (&self.ground_supports.0, &self.ground_supports.1)
+        };
         for (body, sup, (x, y, vx, vy)) in [
-            (&mut out.pinion, &params.pinion_support, (q[0], q[1], v[0], v[1])),
-            (&mut out.gear, &params.gear_support, (q[3], q[4], v[3], v[4])),
+            (&mut out.pinion, supports.0, (q[0], q[1], v[0], v[1])),
+            (&mut out.gear, supports.1, (q[3], q[4], v[3], v[4])),
         ] {
             let fx = -sup.kx_n_per_m * x - sup.cx_n_s_per_m * vx;
             let fy = -sup.ky_n_per_m * y - sup.cy_n_s_per_m * vy;
             body[0] += fx * xh[0] + fy * yh[0];
             body[1] += fx * xh[1] + fy * yh[1];
         }
-        out.pinion[2] += params.operating.pinion_torque_nm;
-        out.gear[2] += self.lumped.gear_torque_nm;
-        if let Some(gov) = &self.lumped.governor {
-            let mut acc = [0.0; 6];
-            gov.apply(&q, &v, &mut acc);
+        // Bearings between gear and housing, housings on their springs to
+        // ground (LOA frame, diagonal as the scene gives them).
+        let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
+        for (i, h) in self.housings.iter().enumerate() {
+            let u = s.housings[i];
+            let (hx, hy, hvx, hvy) = (
+                dot([u[0], u[1]], xh),
+                dot([u[0], u[1]], yh),
+                dot([u[2], u[3]], xh),
+                dot([u[2], u[3]], yh),
+            );
+            let at = 3 * h.gear;
+            let (b, g) = (&h.bearing, &h.ground);
+            let fx = -b.kx_n_per_m * (q[at] - hx) - b.cx_n_s_per_m * (v[at] - hvx);
+            let fy = -b.ky_n_per_m * (q[at + 1] - hy) - b.cy_n_s_per_m * (v[at + 1] - hvy);
+            let (gx, gy) = (
+                -fx - g.kx_n_per_m * hx - g.cx_n_s_per_m * hvx,
+                -fy - g.ky_n_per_m * hy - g.cy_n_s_per_m * hvy,
+            );
+            let body = if h.gear == 0 { &mut out.pinion } else { &mut out.gear };
+            body[0] += fx * xh[0] + fy * yh[0];
+            body[1] += fx * xh[1] + fy * yh[1];
+            out.housings_n[i] = [gx * xh[0] + gy * yh[0], gx * xh[1] + gy * yh[1]];
+        }
+        let Some(train) = &self.drive_train else {
+            out.pinion[2] += params.operating.pinion_torque_nm;
+            out.gear[2] += self.lumped.gear_torque_nm;
+            if let Some(gov) = &self.lumped.governor {
+                let mut acc = [0.0; 6];
+                gov.apply(&q, &v, &mut acc);
+                out.pinion[2] += params.pinion.polar_inertia_kg_m2 * acc[2];
+                out.gear[2] += params.gear.polar_inertia_kg_m2 * acc[5];
+            }
+            return;
+        };
+        // The 8-DOF model's rotor equations (lumped8.rs): the drive on the
+        // rotors, the couplings between rotor and gear.
+        let l8 = &train.lumped.params;
+        let (qr, vr) = self.rotor_coordinates(t, s);
+        let (c1, c2) = (&l8.input_coupling, &l8.output_coupling);
+        let t1 = c1.stiffness_nm_per_rad * (qr[0] - q[2]) + c1.damping_nm_s_per_rad * (vr[0] - v[2]);
+        let t2 = c2.stiffness_nm_per_rad * (qr[1] - q[5]) + c2.damping_nm_s_per_rad * (vr[1] - v[5]);
+        out.pinion[2] += t1;
+        out.gear[2] += t2;
+        out.rotors_nm = [params.operating.pinion_torque_nm - t1, self.lumped.gear_torque_nm - t2];
+        if let Some(gov) = &train.lumped.governor {
+            let q8 = [q[0], q[1], q[2], q[3], q[4], q[5], qr[0], qr[1]];
+            let v8 = [v[0], v[1], v[2], v[3], v[4], v[5], vr[0], vr[1]];
+            let mut acc = [0.0; 8];
+            gov.apply(&q8, &v8, &mut acc);
             out.pinion[2] += params.pinion.polar_inertia_kg_m2 * acc[2];
             out.gear[2] += params.gear.polar_inertia_kg_m2 * acc[5];
+            out.rotors_nm[0] += l8.motor_inertia_kg_m2 * acc[6];
+            out.rotors_nm[1] += l8.load_inertia_kg_m2 * acc[7];
         }
     }
+}
+
+/// The gear pair's lumped model and the drive train of mesh `mesh_name` of
+/// `rig`: [`Lumped6::from_rig`] where the drive acts on the gears' links,
+/// [`Lumped8::from_rig`] (its pair, and the drive train) where it acts on a
+/// motor and a load. What the contact model cannot take is refused here with
+/// the element's name.
+fn pair_and_drive_train(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Result<PairAndDriveTrain, ContactError> {
+    let scene_error = |what: String| ContactError::Scene(rig.source().display().to_string(), what);
+    let mesh = rig
+        .mesh(mesh_name)
+        .ok_or_else(|| ContactError::Invalid(format!("no mesh `{mesh_name}`")))?;
+    let link_of = |gear: &str| rig.gear(gear).map(|g| g.link.clone()).unwrap_or_default();
+    let (pl, gl) = (link_of(&mesh.spec.pinion.name), link_of(&mesh.spec.gear.name));
+    for b in rig.bearings() {
+        if let BearingStiffness::Hertz(_) = b.stiffness {
+            return Err(scene_error(format!(
+                "bearing `{}` has a Hertzian law: the contact model takes linear bearings",
+                b.name
+            )));
+        }
+    }
+    let housings = housings(rig, [&pl, &gl])?;
+    let d = rig.drive();
+    // With housings, the statics and linearisation take each housing in series
+    // with its bearings (k_b k_h / (k_b + k_h) per direction) beside the
+    // bearings on ground; the forces take the bearings on ground alone.
+    let none = RadialSupport::isotropic(0.0, 0.0);
+    let mut ground = (none, none);
+    let mut equivalent = None;
+    if !housings.is_empty() {
+        let mut e = [ground_support(rig, &pl)?, ground_support(rig, &gl)?];
+        ground = (e[0], e[1]);
+        let series = |kb: f64, kh: f64| kb * kh / (kb + kh);
+        for h in &housings {
+            e[h.gear].kx_n_per_m += series(h.bearing.kx_n_per_m, h.ground.kx_n_per_m);
+            e[h.gear].ky_n_per_m += series(h.bearing.ky_n_per_m, h.ground.ky_n_per_m);
+        }
+        if let Some(i) = (0..2).find(|&i| e[i].kx_n_per_m <= 0.0 || e[i].ky_n_per_m <= 0.0) {
+            return Err(scene_error(format!("link `{}` has no bearing", [&pl, &gl][i])));
+        }
+        equivalent = Some((e[0], e[1]));
+    }
+    if d.input_link == pl && d.load_link == gl {
+        if let Some(c) = rig.couplings().first() {
+            return Err(scene_error(format!(
+                "coupling `{}`: the drive acts on the gears' links, so the contact model has no rotor for it",
+                c.name
+            )));
+        }
+        if let Some(r) = rig.inertias().iter().find(|r| r.link != pl && r.link != gl) {
+            return Err(scene_error(format!(
+                "inertia `{}` on link `{}`: the contact model has no body for it",
+                r.name, r.link
+            )));
+        }
+        let lumped = match equivalent {
+            Some(e) => crate::lumped::from_rig::lumped6_on_supports(rig, mesh_name, tvms, e)?,
+            None => Lumped6::from_rig(rig, mesh_name, tvms)?,
+        };
+        return Ok((lumped, None, housings, ground));
+    }
+    if d.input_link == pl || d.load_link == gl {
+        return Err(scene_error(format!(
+            "the drive acts on `{}` and `{}`: the contact model takes both on the gears' links `{pl}` and `{gl}`, \
+             or a motor and a load on couplings to them",
+            d.input_link, d.load_link
+        )));
+    }
+    let used = [
+        (d.input_link.as_str(), pl.as_str()),
+        (gl.as_str(), d.load_link.as_str()),
+    ];
+    if let Some(c) = rig.couplings().iter().find(|c| {
+        !used
+            .iter()
+            .any(|(a, b)| (c.from == *a && c.to == *b) || (c.from == *b && c.to == *a))
+    }) {
+        return Err(scene_error(format!(
+            "coupling `{}` between `{}` and `{}`: the contact model takes one coupling motor–pinion and one gear–load",
+            c.name, c.from, c.to
+        )));
+    }
+    let on_model = |l: &str| [d.input_link.as_str(), d.load_link.as_str(), &pl, &gl].contains(&l);
+    if let Some(r) = rig.inertias().iter().find(|r| !on_model(&r.link)) {
+        return Err(scene_error(format!(
+            "inertia `{}` on link `{}`: the contact model has no body for it",
+            r.name, r.link
+        )));
+    }
+    for link in [&d.input_link, &d.load_link] {
+        if let Some(b) = rig.bearings_on(link).next() {
+            return Err(scene_error(format!(
+                "bearing `{}` on rotor link `{link}`: the contact model's rotors only turn",
+                b.name
+            )));
+        }
+    }
+    let lumped8 = match equivalent {
+        Some(e) => crate::lumped::from_rig::lumped8_on_supports(rig, mesh_name, tvms, e)?,
+        None => Lumped8::from_rig(rig, mesh_name, tvms)?,
+    };
+    let origin = |link: &str| {
+        rig.joints()
+            .iter()
+            .find(|j| j.child == link)
+            .map(|j| [j.origin_m.x, j.origin_m.y, j.origin_m.z])
+            .unwrap_or([0.0; 3])
+    };
+    let train = DriveTrain {
+        links: (d.input_link.clone(), d.load_link.clone()),
+        origins_m: (origin(&d.input_link), origin(&d.load_link)),
+        lumped: lumped8.clone(),
+    };
+    Ok((lumped8.pair, Some(train), housings, ground))
+}
+
+/// The pair's lumped model, the drive train, the housings and (with housings)
+/// the bearings on ground.
+type PairAndDriveTrain = (
+    Lumped6,
+    Option<DriveTrain>,
+    Vec<HousingBody>,
+    (RadialSupport, RadialSupport),
+);
+
+/// The sum of the linear bearings of `link` on ground (zero if none).
+fn ground_support(rig: &Rig, link: &str) -> Result<RadialSupport, ContactError> {
+    let mut s = RadialSupport::isotropic(0.0, 0.0);
+    for b in rig.bearings_on(link).filter(|b| b.support == Support::Ground) {
+        add_support(&mut s, crate::lumped::from_rig::linear_bearing(rig, b)?);
+    }
+    Ok(s)
+}
+
+/// Two supports side by side (parallel springs and dampers).
+fn add_support(to: &mut RadialSupport, one: RadialSupport) {
+    to.kx_n_per_m += one.kx_n_per_m;
+    to.ky_n_per_m += one.ky_n_per_m;
+    to.cx_n_s_per_m += one.cx_n_s_per_m;
+    to.cy_n_s_per_m += one.cy_n_s_per_m;
+}
+
+/// The scene's housings with the bearings of the gear links `gears` (pinion,
+/// gear) on them; a housing that carries none of them, or both gears, or a
+/// bearing of another link, is refused by name.
+fn housings(rig: &Rig, gears: [&str; 2]) -> Result<Vec<HousingBody>, ContactError> {
+    let scene_error = |what: String| ContactError::Scene(rig.source().display().to_string(), what);
+    if rig.housings().len() > MAX_HOUSINGS {
+        return Err(scene_error(format!(
+            "{} housings: the contact model takes {MAX_HOUSINGS} at most",
+            rig.housings().len()
+        )));
+    }
+    let mut out = Vec::new();
+    for h in rig.housings() {
+        let on: Vec<_> = rig
+            .bearings()
+            .iter()
+            .filter(|b| matches!(&b.support, Support::Housing(n) if *n == h.name || *n == h.link))
+            .collect();
+        let Some(first) = on.first() else {
+            return Err(scene_error(format!("housing `{}` carries no bearing", h.name)));
+        };
+        let Some(gear) = gears.iter().position(|g| *g == first.link) else {
+            return Err(scene_error(format!(
+                "bearing `{}` on housing `{}`: the contact model takes housings under the mesh's gears only",
+                first.name, h.name
+            )));
+        };
+        let mut bearing = RadialSupport::isotropic(0.0, 0.0);
+        for b in &on {
+            if b.link != first.link {
+                return Err(scene_error(format!(
+                    "housing `{}` carries bearings of `{}` and `{}`: the contact model takes one shaft per housing",
+                    h.name, first.link, b.link
+                )));
+            }
+            add_support(&mut bearing, crate::lumped::from_rig::linear_bearing(rig, b)?);
+        }
+        let origin_m = rig
+            .joints()
+            .iter()
+            .find(|j| j.child == h.link)
+            .map(|j| [j.origin_m.x, j.origin_m.y, j.origin_m.z])
+            .unwrap_or([0.0; 3]);
+        out.push(HousingBody {
+            name: h.name.clone(),
+            link: h.link.clone(),
+            origin_m,
+            mass_kg: h.mass_kg,
+            ground: RadialSupport {
+                kx_n_per_m: h.stiffness_n_per_m[0],
+                ky_n_per_m: h.stiffness_n_per_m[1],
+                cx_n_s_per_m: h.damping_n_s_per_m[0],
+                cy_n_s_per_m: h.damping_n_s_per_m[1],
+            },
+            gear,
+            bearing,
+        });
+    }
+    Ok(out)
 }
 
 fn pair(tp: u32, tg: u32, pinion_roll_m: f64, gear_roll_m: f64) -> ContactPair {

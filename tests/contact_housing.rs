@@ -1,0 +1,254 @@
+//! The contact model with a bearing on a housing (issue 4 §2: "bearings as
+//! spring–dampers between shaft and housing"): rig A with the pinion's bearing
+//! on a planar housing mass on springs to ground, against closed forms (no
+//! planar lumped model has housings; lumped18's are spatial).
+
+mod common;
+
+use std::f64::consts::TAU;
+use std::path::Path;
+
+use geartwin::contact::{simulate_contact, ContactModel, ContactOptions, ContactRun, ContactRunOptions};
+use geartwin::lumped::{modes, static_equilibrium, Lumped18, LumpedModel, StaticOptions};
+use geartwin::scene::{self, Rig};
+use geartwin::stiffness::TvmsOptions;
+
+/// Housing of the variant: 5 kg on 2e8 N/m (x and y) to ground.
+const HOUSING_KG: f64 = 5.0;
+const HOUSING_N_PER_M: f64 = 2e8;
+/// Rig A's pinion bearing, N/m (scene).
+const BEARING_N_PER_M: f64 = 1e8;
+/// Model sample rate (8 × rig A's 25.6 kHz).
+const FS: f64 = 204_800.0;
+
+/// The link and fixed joint of a housing named `pinion_housing`, after the
+/// ground link.
+const HOUSING_LINK: (&str, &str) = (
+    r#"<link name="ground"/>"#,
+    r#"<link name="ground"/>
+  <link name="pinion_housing"/>
+  <joint name="pinion_housing_mount" type="fixed"><parent link="ground"/><child link="pinion_housing"/></joint>"#,
+);
+
+/// Scene `file` of `scenes/` with text replacements, written under the target
+/// directory as `name`.
+fn scene_variant(file: &str, name: &str, replace: &[(&str, &str)]) -> Rig {
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(file);
+    let mut text = std::fs::read_to_string(&base).unwrap();
+    for (a, b) in replace {
+        assert!(text.contains(a), "{file} has no `{a}`");
+        text = text.replace(a, b);
+    }
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("contact_housing_scenes");
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("{name}.urdf"));
+    std::fs::write(&path, text).unwrap();
+    scene::load(&path).unwrap()
+}
+
+/// Rig A with the pinion's bearing on the housing; `light` takes the
+/// bearing's and the housing's damping down 100× (8 and 5 N·s/m).
+fn rig_a_on_housing(light: bool) -> Rig {
+    let (c_b, c_h) = if light { ("8", "5") } else { ("800", "500") };
+    let housing = format!(
+        r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg"
+             kx="2e8 N/m" ky="2e8 N/m" cx="{c_h} N*s/m" cy="{c_h} N*s/m"/>
+    <bearing name="pinion_bearing" link="pinion" housing="pinion_housing"
+             kx="1e8 N/m" ky="1e8 N/m" cx="{c_b} N*s/m" cy="{c_b} N*s/m"/>"#
+    );
+    scene_variant(
+        "rig_a.urdf",
+        &format!("rig_a_pinion_housing_{light}"),
+        &[
+            HOUSING_LINK,
+            (
+                r#"<bearing name="pinion_bearing" link="pinion" housing="ground"
+             kx="1e8 N/m" ky="1e8 N/m" cx="800 N*s/m" cy="800 N*s/m"/>"#,
+                &housing,
+            ),
+        ],
+    )
+}
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+/// Natural frequencies (Hz) of the chain ground–k_h–m_h–k_b–m_p: the roots
+/// of m_p m_h ω⁴ − (m_p (k_b + k_h) + m_h k_b) ω² + k_b k_h = 0.
+fn chain_modes_hz(m_p: f64, kb: f64, mh: f64, kh: f64) -> [f64; 2] {
+    let (a, b, c) = (m_p * mh, m_p * (kb + kh) + mh * kb, kb * kh);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    [(b - disc) / (2.0 * a), (b + disc) / (2.0 * a)].map(|w2| w2.sqrt() / TAU)
+}
+
+/// Mean distance of the pinion's centre from its rest position over a run's
+/// motion frames, m.
+fn mean_pinion_deflection_m(model: &ContactModel, run: &ContactRun) -> f64 {
+    let o = model.origin_m;
+    let shifts: Vec<f64> = run
+        .motion
+        .frames
+        .iter()
+        .map(|f| {
+            let p = f.poses[0].translation_m;
+            (p[0] - o[0]).hypot(p[1] - o[1])
+        })
+        .collect();
+    mean(&shifts)
+}
+
+#[test]
+fn a_bearing_on_a_housing_deflects_and_rings_as_the_series_chain_predicts() {
+    let options = ContactOptions {
+        corner_contact: false,
+        ..ContactOptions::default()
+    };
+    let light = ContactModel::from_rig(&rig_a_on_housing(true), "main", options).unwrap();
+    let model = ContactModel::from_rig(&rig_a_on_housing(false), "main", options).unwrap();
+    assert_eq!(model.housings.len(), 1);
+    assert_eq!(model.housings[0].gear, 0);
+    let m_p = model.lumped.params.pinion.mass_kg;
+
+    // Across the line of action (x) no mesh stiffness acts (frictionless rig A):
+    // pinion and housing are the chain of `chain_modes_hz`. A 0.01 m/s kick across the LOA makes acc_x ring at both
+    // (with the scene's 800 N·s/m the upper mode, mostly the pinion on its
+    // bearing, has ζ = c ω / 2k ≈ 9 % and dies within 1 ms: hence the light
+    // damping, ζ < 0.1 %).
+    let (kb, kh, mh) = (BEARING_N_PER_M, HOUSING_N_PER_M, HOUSING_KG);
+    let modes_hz = chain_modes_hz(m_p, kb, mh, kh);
+    eprintln!("closed-form chain modes {modes_hz:?} Hz (pinion {m_p} kg)");
+    let duration = 0.25;
+    let opts = ContactRunOptions {
+        settle_s: 0.0,
+        motion_rate_hz: 0.0,
+        start_rate_offset: [0.01, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        ..ContactRunOptions::new(duration, FS)
+    };
+    let run = simulate_contact(&light, &opts, &mut |_| {}).unwrap();
+    let acc_x = run.simulation.channel("acc_x").unwrap();
+    for f in modes_hz {
+        let (p, _) = common::hann_peak(acc_x, FS, 0.9 * f, 1.1 * f, 0.05);
+        eprintln!("chain mode {f:.2} Hz: acc_x peaks at {p:.2} Hz");
+        // The windowed peak of a damped line lies within a fraction of the
+        // resolution 1/T = 4 Hz of the undamped frequency (ζ < 0.1 %: the
+        // damped frequency is lower by ζ²/2, nothing): 1 Hz.
+        assert!((p - f).abs() < 1.0, "acc_x peak {p} Hz vs closed form {f} Hz");
+    }
+
+    // Along the LOA, under load: the pinion centre's static deflection is the
+    // mesh force over the series stiffness k_b k_h / (k_b + k_h) (the bearing
+    // on ground alone would give F / k_b, 1.5× less). Mean over 0.2 s after
+    // 0.1 s of settling, of the pinion's distance from its rest position (the
+    // motion trace's poses); F the mean mesh force.
+    let opts = ContactRunOptions {
+        motion_rate_hz: 10_000.0,
+        ..ContactRunOptions::new(0.2, FS)
+    };
+    let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
+    let force_n = mean(run.simulation.channel("mesh_force").unwrap());
+    let (got, want) = (mean_pinion_deflection_m(&model, &run), force_n * (kb + kh) / (kb * kh));
+    eprintln!("pinion static deflection {got:e} m, closed form {want:e} m (mesh force {force_n:.1} N)");
+    // 1 %: the deflection's ripple at the mesh harmonics averages out over the
+    // record; what remains is the friction-free mesh force's line of action
+    // tilting with the centres (~1e-4 rad) and the record's edges.
+    assert!((got / want - 1.0).abs() < 0.01, "deflection {got:e} vs {want:e} m");
+}
+
+#[test]
+fn seed003s_housings_hold_the_pinion_where_lumped18_does() {
+    // Seed 003: two bearings per shaft (1e9 N/m each), each on its own 20 kg
+    // housing on 1e9 N/m; symmetric about the gear plane (z = ±0.15 m), so
+    // lumped18's centre translations decouple from its tilts and its planar
+    // statics and modes are the contact model's (tilts locked).
+    let rig = scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/seed003_nonuniform.urdf")).unwrap();
+    let options = ContactOptions {
+        corner_contact: false,
+        ..ContactOptions::default()
+    };
+    let model = ContactModel::from_rig(&rig, "main", options).unwrap();
+    assert_eq!(model.housings.len(), 4);
+    let l18 = Lumped18::from_rig(&rig, "main", &TvmsOptions::default()).unwrap();
+    let names = l18.dof_names();
+    let at = |n: &str| names.iter().position(|d| d == n).unwrap();
+    let q18 = static_equilibrium(&l18, &StaticOptions::default()).unwrap().q;
+    let (x18, y18) = (q18[at("x_p")], q18[at("y_p")]);
+
+    // Across the LOA the pinion (29.62 kg) on its bearings (2 × 1e9 N/m) on
+    // its housings (2 × 20 kg on 2 × 1e9 N/m) is the chain of the first test;
+    // lumped18's eigen-analysis has both of its frequencies (within 0.01 %).
+    let m_p = model.lumped.params.pinion.mass_kg;
+    let chain_hz = chain_modes_hz(m_p, 2e9, 40.0, 2e9);
+    let m18 = modes(&l18).unwrap();
+    for f in chain_hz {
+        let nearest = m18
+            .frequencies_hz
+            .iter()
+            .copied()
+            .min_by(|p, q| (p - f).abs().total_cmp(&(q - f).abs()))
+            .unwrap();
+        eprintln!("chain mode {f:.3} Hz: lumped18's nearest {nearest:.3} Hz");
+        assert!(
+            (nearest / f - 1.0).abs() < 1e-4,
+            "lumped18 {nearest} Hz vs chain {f} Hz"
+        );
+    }
+
+    // Under load the contact model's pinion sits where lumped18's statics put
+    // it: mean distance from rest over 0.1 s (26 mesh periods) after 0.1 s of
+    // settling, within 1 % (the mesh force's ripple averages out; measured
+    // below).
+    let opts = ContactRunOptions {
+        motion_rate_hz: 10_000.0,
+        ..ContactRunOptions::new(0.1, FS)
+    };
+    let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
+    let (got, want) = (mean_pinion_deflection_m(&model, &run), x18.hypot(y18));
+    eprintln!(
+        "seed 003 pinion deflection: contact {got:e} m, lumped18 statics {want:e} m ({} steps of {:.3} µs)",
+        run.stats.steps,
+        run.stats.time_step_s * 1e6
+    );
+    assert!(
+        (got / want - 1.0).abs() < 0.01,
+        "deflection {got:e} vs lumped18 {want:e} m"
+    );
+}
+
+#[test]
+fn a_housing_under_a_drive_train_carries_the_series_deflection() {
+    // Seed 002 (motor and load on couplings) with its pinion bearing (6e8 N/m)
+    // on a 5 kg housing on 1e9 N/m: the pinion's mean deflection is the mesh
+    // force over the series stiffness, within 1 % as on rig A (the friction's
+    // force across the LOA, μ = 0.06, adds at most √(1 + μ²) − 1 = 0.2 % to
+    // the distance; measured 0.09 %).
+    let rig = scene_variant(
+        "seed002_mohammed.urdf",
+        "seed002_pinion_housing",
+        &[
+            HOUSING_LINK,
+            (
+                r#"<bearing name="input_bearing" link="pinion""#,
+                r#"<housing name="pinion_housing" link="pinion_housing" mass="5 kg" kx="1e9 N/m" ky="1e9 N/m" cx="1e3 N*s/m" cy="1e3 N*s/m"/>
+    <bearing name="input_bearing" link="pinion" housing="pinion_housing""#,
+            ),
+        ],
+    );
+    let options = ContactOptions {
+        corner_contact: false,
+        ..ContactOptions::default()
+    };
+    let model = ContactModel::from_rig(&rig, "main", options).unwrap();
+    assert!(model.drive_train.is_some());
+    assert_eq!(model.housings.len(), 1);
+    let opts = ContactRunOptions {
+        motion_rate_hz: 10_000.0,
+        ..ContactRunOptions::new(0.1, FS)
+    };
+    let run = simulate_contact(&model, &opts, &mut |_| {}).unwrap();
+    let force_n = mean(run.simulation.channel("mesh_force").unwrap());
+    let (kb, kh) = (6e8, 1e9);
+    let (got, want) = (mean_pinion_deflection_m(&model, &run), force_n * (kb + kh) / (kb * kh));
+    eprintln!("seed 002 pinion deflection {got:e} m, closed form {want:e} m (mesh force {force_n:.1} N)");
+    assert!((got / want - 1.0).abs() < 0.01, "deflection {got:e} vs {want:e} m");
+}
