@@ -368,8 +368,8 @@ fn a_gear_eccentricity_modulates_the_mesh_at_the_gear_shaft_rate() {
     // 20 µm run-out of the gear (50 µm of backlash: with none, the run-out
     // would drive the coast flanks into each other wherever it brings the
     // centres closer — a jam). The contact model moves the gear's base circle;
-    // the lumped model carries the run-out as the kinematic error e sin(θ/i − φ)
-    // along the LOA.
+    // the lumped model carries the run-out as the kinematic error, its
+    // line-of-action component.
     let rig = variant(
         "rig_a_eccentric",
         &[(r#"backlash="0 um""#, r#"backlash="50 um""#)],
@@ -424,6 +424,47 @@ fn a_gear_eccentricity_modulates_the_mesh_at_the_gear_shaft_rate() {
                 "sideband {f:.2} Hz: {a_e}, {a_l} vs healthy {a_h}"
             );
         }
+    }
+}
+
+#[test]
+fn an_eccentricity_at_any_phase_gives_the_static_te_of_the_tvms_kinematic_error() {
+    // The phase counts from tooth 0's centre line towards tooth 1 (scene doc).
+    // The contact model places the offset that way in the flanks' own frames
+    // (pinion teeth from 0 rad, gear teeth from π + β₀, both built from the
+    // involute geometry); the TVMS carries its line-of-action component in
+    // closed form (e sin(ψ − φ + α_w) driver, −e sin(ψ_g − φ − α_w) driven).
+    // At the middle of every single-pair zone of the run-out's revolution the
+    // two static TEs agree within 0.2 µm (1 % of the 20 µm run-out: the
+    // radial component moves the contact along the flank only, second order);
+    // a wrong phase convention by as little as 0.6° would break it.
+    for (gear, phase_deg, periods) in [("pinion", 25.0, 23), ("gear", 70.0, 84), ("gear", 200.0, 84)] {
+        let rig = variant(
+            "rig_a_eccentric_phase",
+            &[(r#"backlash="0 um""#, r#"backlash="50 um""#)],
+            &format!(r#"    <eccentricity gear="{gear}" eccentricity="20 um" phase="{phase_deg} deg"/>"#),
+        );
+        let model = conjugate_model(&rig);
+        let ms = MeshStiffness::new(&rig.mesh("main").unwrap().spec, &TvmsOptions::default()).unwrap();
+        let period = std::f64::consts::TAU / 23.0;
+        let mut scratch = Vec::new();
+        let single: Vec<f64> = (0..400)
+            .map(|i| period * i as f64 / 400.0)
+            .filter(|&t| {
+                ms.geometry.pairs_at(t, &mut scratch);
+                scratch.len() == 1
+            })
+            .collect();
+        let mid = 0.5 * (single[0] + single[single.len() - 1]);
+        let angles = (0..periods).map(|m| mid + m as f64 * period);
+        let swing = static_te_against_geometry_module(&model, &ms, angles, 0.2e-6);
+        // The run-out swings the TE by 2e over its revolution (within the 1 µm
+        // of sampling it at the mesh periods only: 1 − cos(π/23) of 20 µm).
+        assert!(
+            (swing.1 - swing.0 - 40e-6).abs() < 1e-6,
+            "{gear} at {phase_deg}°: TE swing {:e} m",
+            swing.1 - swing.0
+        );
     }
 }
 

@@ -198,12 +198,8 @@ impl MeshFlanks {
     pub fn new(geometry: &MeshGeometry) -> Self {
         let pinion = FlankSide::new(&geometry.pinion, 0.0, -1.0);
         let mut gear = FlankSide::new(&geometry.gear, PI, 1.0);
-        // On the nominal line of action (τ = −α_w): s_p = r_bp (ψ_bp + α_w) and
-        // s_g = r_bg (β₀ + ψ_bg + α_w) must add up to L.
-        let aw = geometry.working_pressure_angle_rad;
-        let sp = pinion.base_radius_m * (pinion.base_half_angle_rad + aw);
-        let beta0 = (geometry.loa_length_m - sp) / gear.base_radius_m - gear.base_half_angle_rad - aw;
-        gear.centre0_rad = PI + beta0;
+        // Gear tooth 0's centre line lags the pitch point by β₀ at the mesh's zero.
+        gear.centre0_rad = PI + geometry.gear_tooth0_lag_rad();
         MeshFlanks { pinion, gear }
     }
 

@@ -29,7 +29,7 @@
 
 use std::f64::consts::PI;
 
-use super::flank::{ContactKind, FlankContact, MeshFlanks, Pose2};
+use super::flank::{ContactKind, FlankContact, FlankSide, MeshFlanks, Pose2};
 use super::ContactError;
 use crate::gear::ContactPair;
 use crate::lumped::pair_table::PairTable;
@@ -209,16 +209,21 @@ impl ContactModel {
         }
         let aw = stiffness.geometry.working_pressure_angle_rad;
         let [ecc_p, ecc_g] = stiffness.eccentricities();
-        // Offsets whose LOA components are the lumped models' e sin(θ − φ) (pinion)
-        // and e sin(θ/i − φ) (gear): body angles −φ − α_w and φ − α_w (see flank.rs).
-        let offset = |e: Option<(f64, f64)>, angle: &dyn Fn(f64) -> f64| {
-            e.map(|(m, phase)| [m * angle(phase).cos(), m * angle(phase).sin()])
-                .unwrap_or([0.0, 0.0])
+        let flanks = MeshFlanks::new(&stiffness.geometry);
+        // Each offset lies φ from its tooth 0's centre line towards tooth 1, in the
+        // body frame of flank.rs: the pinion's teeth are numbered clockwise from
+        // 0 rad, the gear's counter-clockwise from π + β₀. The TVMS's kinematic
+        // error is the line-of-action component of the same offsets.
+        let offset = |e: Option<(f64, f64)>, side: &FlankSide| {
+            e.map(|(m, phase)| {
+                let angle = side.centre0_rad + side.sense * phase;
+                [m * angle.cos(), m * angle.sin()]
+            })
+            .unwrap_or([0.0, 0.0])
         };
-        let eccentric_offsets_m = (offset(ecc_p, &|ph| -ph - aw), offset(ecc_g, &|ph| ph - aw));
-        let has_deviations = stiffness.has_profile_deviations();
+        let eccentric_offsets_m = (offset(ecc_p, &flanks.pinion), offset(ecc_g, &flanks.gear));        let has_deviations = stiffness.has_profile_deviations();
         Ok(ContactModel {
-            flanks: MeshFlanks::new(&stiffness.geometry),
+            flanks,
             backlash_m: lumped.params.mesh.backlash_m.unwrap_or(0.0),
             lumped,
             table,

@@ -127,7 +127,7 @@ pub const CATALOGUE: [CatalogueEntry; 12] = [
     CatalogueEntry {
         name: "gear_eccentricity",
         parameters: &[("shaft", ""), ("eccentricity_um", "µm"), ("phase_deg", "deg")],
-        switch: "Rig: the gear's eccentricity (a kinematic error e sin(ψ + φ) in the TVMS pairs)",
+        switch: "Rig: the gear's eccentricity (its toothing offset e at φ from tooth 0 towards tooth 1; the kinematic error is its line-of-action component)",
         signature: "once-per-revolution modulation of the mesh: sidebands h·z ± 1 of the shaft, and order 1 along the LOA",
         fittable: true,
     },

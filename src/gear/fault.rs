@@ -45,7 +45,8 @@ pub struct BrokenTooth {
 pub struct Eccentricity {
     /// Eccentricity e, m.
     pub eccentricity_m: f64,
-    /// Phase φ_e, rad: angle of the offset from tooth 0's centre line.
+    /// Phase φ_e, rad: angle of the offset from tooth 0's centre line towards
+    /// tooth 1 (behind tooth 0 in the sense of rotation).
     pub phase_rad: f64,
 }
 

@@ -164,6 +164,25 @@ impl MeshGeometry {
         })
     }
 
+    /// The gear's rotation (clockwise, as it turns when driven) from the mesh's
+    /// zero — pinion tooth 0's centre line on the pitch point, the drive flanks of
+    /// pinion tooth 0 and gear tooth 0 touching on the line of action — to the
+    /// instant gear tooth 0's centre line crosses the pitch point, rad (about half
+    /// a gear pitch: at the mesh's zero the pitch point faces a gear space).
+    ///
+    /// On the line of action the pinion flank touches at roll length
+    /// s_p = r_bp (ψ_bp + α_w) from T1 (ψ_b the half tooth angle at the base
+    /// circle: the involute of a flank leaving the base circle ψ_b off the centre
+    /// line reaches the line of action after rolling ψ_b + α_w); the gear flank at
+    /// s_g = r_bg (β₀ + ψ_bg + α_w) from T2, and s_p + s_g = T1T2.
+    pub fn gear_tooth0_lag_rad(&self) -> f64 {
+        let aw = self.working_pressure_angle_rad;
+        let psi_bp = self.pinion.half_tooth_angle_at(self.pinion.base_radius_m);
+        let psi_bg = self.gear.half_tooth_angle_at(self.gear.base_radius_m);
+        let sp = self.pinion.base_radius_m * (psi_bp + aw);
+        (self.loa_length_m - sp) / self.gear.base_radius_m - psi_bg - aw
+    }
+
     /// Length of the path of contact g_α = AE, m.
     pub fn path_of_contact_m(&self) -> f64 {
         self.end_roll_m - self.start_roll_m

@@ -344,6 +344,8 @@ pub struct MeshStiffness {
     gear: GearSide,
     hertz_slice_compliance: f64,
     fast: FastKinematics,
+    /// β₀ of [`MeshGeometry::gear_tooth0_lag_rad`], rad.
+    gear_tooth0_lag_rad: f64,
 }
 
 /// Constants of `stiffness_at`, hoisted out of the lookup.
@@ -400,6 +402,7 @@ impl MeshStiffness {
         );
         Ok(MeshStiffness {
             fast: FastKinematics::new(&geometry),
+            gear_tooth0_lag_rad: geometry.gear_tooth0_lag_rad(),
             geometry,
             slices,
             pinion,
@@ -445,16 +448,32 @@ impl MeshStiffness {
 
     /// Kinematic error of a pair at pinion angle θ, m (see `PairState`).
     pub fn kinematic_error(&self, pair: &ContactPair, pinion_angle_rad: f64) -> f64 {
-        let mut e = self.pinion.profile_error(pair.pinion_tooth, pair.pinion_roll_m)
+        let e = self.pinion.profile_error(pair.pinion_tooth, pair.pinion_roll_m)
             + self.gear.profile_error(pair.gear_tooth, pair.gear_roll_m);
-        // An offset e of the toothing at phase φ moves the flank along the LOA by
-        // e sin(θ − φ) as the gear turns (its LOA component).
+        e + self.eccentricity_error_m(pinion_angle_rad)
+    }
+
+    /// The kinematic error of the toothings' eccentricities at pinion angle θ, m:
+    /// the line-of-action component of each toothing's offset, positive where it
+    /// moves the flanks into each other.
+    ///
+    /// The offset e lies at φ from tooth 0's centre line towards tooth 1, i.e.
+    /// behind it in the sense of rotation (scene doc). At shaft angle ψ after
+    /// tooth 0 crossed the pitch point it points ψ − φ ahead of the direction to
+    /// the pitch point; the line of action leans α_w from the normal of the line
+    /// of centres towards the mating gear, so the driver's flank advances by
+    /// e sin(ψ − φ + α_w) and the driven gear's, pushed back along the line,
+    /// closes the mesh by −e sin(ψ_g − φ − α_w), ψ_g = θ/i − β₀ its own angle
+    /// since its tooth 0 crossed ([`MeshGeometry::gear_tooth0_lag_rad`]).
+    pub fn eccentricity_error_m(&self, pinion_angle_rad: f64) -> f64 {
+        let aw = self.geometry.working_pressure_angle_rad;
+        let mut e = 0.0;
         if let Some((ecc, phase)) = self.pinion.eccentricity {
-            e += ecc * (pinion_angle_rad - phase).sin();
+            e += ecc * (pinion_angle_rad - phase + aw).sin();
         }
         if let Some((ecc, phase)) = self.gear.eccentricity {
-            let gear_angle = pinion_angle_rad / self.geometry.ratio();
-            e += ecc * (gear_angle - phase).sin();
+            let gear_angle = pinion_angle_rad / self.geometry.ratio() - self.gear_tooth0_lag_rad;
+            e -= ecc * (gear_angle - phase - aw).sin();
         }
         e
     }
@@ -475,8 +494,8 @@ impl MeshStiffness {
         (any(&self.pinion), any(&self.gear))
     }
 
-    /// Eccentricities (offset m, phase rad) of the pinion's and the gear's toothing,
-    /// as `kinematic_error` uses them.
+    /// Eccentricities (offset m, phase rad from tooth 0's centre line towards
+    /// tooth 1) of the pinion's and the gear's toothing, as the scene gives them.
     pub fn eccentricities(&self) -> [Option<(f64, f64)>; 2] {
         [self.pinion.eccentricity, self.gear.eccentricity]
     }

@@ -19,7 +19,8 @@
 //! deviations, crack mouths and pits, is the flank on the clockwise side of the
 //! centre line: the leading flank of a driver turning clockwise, and the
 //! flank a driven gear turning counter-clockwise is pushed on. A gear
-//! eccentricity shifts the toothing (not the bore) by e at polar angle φ_e.
+//! eccentricity shifts the toothing (not the bore) by e at angle φ_e from
+//! tooth 0's centre line towards tooth 1.
 //!
 //! # Construction
 //! `plan` gathers each tooth's flank samples and faults and the axial stations

@@ -296,11 +296,15 @@ impl GearPlan {
         }
         stations.sort_by(f64::total_cmp);
         stations.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+        // φ_e counts from tooth 0's centre line towards tooth 1 (scene doc).
         let offset_m = match (opts.eccentricity, faults.eccentricity) {
-            (true, Some(e)) => [
-                e.eccentricity_m * e.phase_rad.cos(),
-                e.eccentricity_m * e.phase_rad.sin(),
-            ],
+            (true, Some(e)) => {
+                let towards_tooth_1 = if opts.clockwise_numbering { -1.0 } else { 1.0 };
+                [
+                    e.eccentricity_m * e.phase_rad.cos(),
+                    towards_tooth_1 * e.eccentricity_m * e.phase_rad.sin(),
+                ]
+            }
             _ => [0.0, 0.0],
         };
         Ok(GearPlan {
