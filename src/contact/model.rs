@@ -221,7 +221,8 @@ impl ContactModel {
             })
             .unwrap_or([0.0, 0.0])
         };
-        let eccentric_offsets_m = (offset(ecc_p, &flanks.pinion), offset(ecc_g, &flanks.gear));        let has_deviations = stiffness.has_profile_deviations();
+        let eccentric_offsets_m = (offset(ecc_p, &flanks.pinion), offset(ecc_g, &flanks.gear));
+        let has_deviations = stiffness.has_profile_deviations();
         Ok(ContactModel {
             flanks,
             backlash_m: lumped.params.mesh.backlash_m.unwrap_or(0.0),

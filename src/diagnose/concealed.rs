@@ -59,7 +59,7 @@ pub fn cases() -> Vec<Case> {
             "eccentricity_pinion",
             vec![Effect::GearEccentricity {
                 shaft: Pinion,
-                eccentricity_m: 3e-6,
+                eccentricity_m: 6e-6,
                 phase_rad: 40f64.to_radians(),
             }],
             0.10,

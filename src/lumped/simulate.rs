@@ -6,7 +6,8 @@
 //! At t = 0 the nominal pinion angle Ω t is 0, so a tacho pulse falls on the
 //! first sample (rig A sheet: the pulse marks pinion angle 0).
 //!
-//! Channels: `acc_x`, `acc_y` (pinion-centre acceleration, m/s²), `dte`
+//! Channels: `acc_x`, `acc_y` (pinion-centre acceleration averaged over the
+//! sample period, m/s²: see `simulate_with_motion`), `dte`
 //! (flank approach δ, m), `mesh_force` (N), `tacho` (1 on the sample nearest
 //! each crossing of the pinion angle Ω t + θ_p through a multiple of 2π,
 //! else 0).
@@ -166,7 +167,18 @@ pub fn simulate_with_motion<M: LumpedModel>(
         IntegratorChoice::Rk4 { max_step_s } => Box::new(Rk4::new(dim, *max_step_s)),
         IntegratorChoice::Dopri5(o) => Box::new(Dopri5::new(dim, o.clone())),
     };
-    let mut stats = integrator.advance(model, -opts.settle_s, 0.0, &mut y)?;
+    // Accelerometers average over the sample period T = 1/f_s (a box-car: the
+    // acceleration sample at t_k is [v(t_k + T/2) − v(t_k − T/2)] / T, the
+    // state's central difference over one period). The model's acceleration
+    // jumps where a tooth pair enters or leaves contact; point samples of it
+    // alias those steps by an amount that depends on where each step falls
+    // between two samples — a discontinuous function of the gears' timing,
+    // which made the response to a 1 µm eccentricity non-linear (doubling it
+    // did not double the change). The box-car is continuous in the step times
+    // and its sinc response (−3.9 dB at f_s/2, zeros at k f_s) is the first
+    // stage of the anti-aliasing a data acquisition system applies.
+    let period = 1.0 / opts.sample_rate_hz;
+    let mut stats = integrator.advance(model, -opts.settle_s, -0.5 * period, &mut y)?;
     let n = (opts.duration_s * opts.sample_rate_hz).round() as usize;
     let mut probes: Vec<Probes> = Vec::with_capacity(n);
     let extra_names = model.extra_channels();
@@ -174,15 +186,35 @@ pub fn simulate_with_motion<M: LumpedModel>(
     let mut dy = vec![0.0; dim];
     let motion_stride = motion_stride(opts)?;
     let mut motion = Vec::with_capacity(motion_stride.map_or(0, |s| n / s + 1));
-    stats += integrator.sample(model, 0.0, &mut y, opts.sample_rate_hz, n, &mut |k, t, state| {
-        if motion_stride.is_some_and(|s| k % s == 0) {
-            motion.push(model.pair_motion(t, state));
-        }
-        model.rhs(t, state, &mut dy);
-        probes.push(model.probes(t, state, &dy));
-        model.extra_probes(t, state, &dy, &mut extra);
-    })?;
-    stats.rhs_evals += n;
+    // Even samples j = 2k at t_k − T/2, odd ones at t_k.
+    let (mut before, mut centre) = (vec![0.0; dim], vec![0.0; dim]);
+    let mut t_centre = 0.0;
+    stats += integrator.sample(
+        model,
+        -0.5 * period,
+        &mut y,
+        2.0 * opts.sample_rate_hz,
+        2 * n + 1,
+        &mut |j, t, state| {
+            if j % 2 == 1 {
+                centre.copy_from_slice(state);
+                t_centre = t;
+                return;
+            }
+            if j > 0 {
+                let k = j / 2 - 1;
+                if motion_stride.is_some_and(|s| k % s == 0) {
+                    motion.push(model.pair_motion(t_centre, &centre));
+                }
+                for ((d, after), b) in dy.iter_mut().zip(state).zip(&before) {
+                    *d = (after - b) / period;
+                }
+                probes.push(model.probes(t_centre, &centre, &dy));
+                model.extra_probes(t_centre, &centre, &dy, &mut extra);
+            }
+            before.copy_from_slice(state);
+        },
+    )?;
     let mut recording = probe_recording(&probes, model.operating(), opts.sample_rate_hz)?;
     let m = extra_names.len();
     for (c, (name, quantity, unit)) in extra_names.iter().enumerate() {
