@@ -184,19 +184,10 @@ fn contact_and_lumped_agree_with_conjugate_contact_and_part_by_the_extended_cont
         let f = k as f64 * MESH_HZ;
         let (a_l, a_ll, a_c) = (line(&x_l, FS, f), line(&x_ll, FS, f), line(&x_c, FS, f));
         eprintln!("harmonic {k}: contact {a_c:.3}, lumped {a_l:.3}, lumped at the loaded centres {a_ll:.3} m/s²");
-        if k == 1 {
-            // The first harmonic is small (0.4 % of the fourth: the steps'
-            // first Fourier terms nearly cancel in acc_y) and follows neither
-            // estimate of the geometry closely; it agrees with the nominal
-            // lumped model within the issue's 10 %.
-            assert!(
-                (a_c / a_l - 1.0).abs() < 0.10,
-                "harmonic 1: contact {a_c} vs lumped {a_l}"
-            );
-            continue;
-        }
-        // Issue 4's 10 %: harmonics 2–6 follow the lumped model at the loaded
-        // centre distance (measured: within 6 %): the contact model is the
+        // Issue 4's 10 %: harmonics 1–6 follow the lumped model at the loaded
+        // centre distance (measured: within 4 %, both accelerometers averaging
+        // over the sample period; with point samples the aliasing floor,
+        // ~0.6 m/s², hid the 0.7 m/s² first harmonic): the contact model is the
         // lumped model plus the geometry of the loaded rig.
         assert!(
             (a_c / a_ll - 1.0).abs() < 0.10,

@@ -254,20 +254,24 @@ fn seed000_a_pit_modulates_less_than_a_crack_only_below_the_first_modes() {
     let (c, p) = (rig_a(&crack, 40.0), rig_a(&pit_fault, 40.0));
     // Below the model's first lateral–torsional modes at 2.86 and 3.39 kHz
     // (f_m..3 f_m = 690–2070 Hz) the pit's sidebands are the weaker, as the
-    // seed says: measured 0.098 vs 0.259 m²/s⁴, −4.2 dB; asserted ≤ −3 dB.
+    // seed says, but only just: measured 0.111 vs 0.160 m²/s⁴, −1.6 dB;
+    // asserted ≤ −1 dB. (With point-sampled accelerations the crack's figure
+    // was 0.259, −4.2 dB: the aliased stiffness steps' floor, ~0.6 m/s² under
+    // every line, was most of it.)
     let (low_c, low_p) = (acc_sidebands(&c, 1..=3), acc_sidebands(&p, 1..=3));
+    let (all_c, all_p) = (acc_sidebands(&c, 1..=6), acc_sidebands(&p, 1..=6));
+    eprintln!("f_m..3f_m: pit {low_p:.3e}, crack {low_c:.3e}; f_m..6f_m: pit {all_p:.3e}, crack {all_c:.3e}");
     assert!(
-        db(low_p / low_c) <= -3.0,
+        db(low_p / low_c) <= -1.0,
         "f_m..3f_m: pit {low_p:.3e}, crack {low_c:.3e}"
     );
-    // Over f_m..6 f_m they are NOT weaker: measured 25.0 vs 18.3 m²/s⁴,
-    // +1.3 dB. The pit removes contact width in steps as the contact line
+    // Over f_m..6 f_m they are NOT weaker: measured 25.1 vs 18.9 m²/s⁴,
+    // +1.2 dB. The pit removes contact width in steps as the contact line
     // enters and leaves its 0.7 mm band, a short, sharp stiffness notch whose
     // spectrum reaches 4–6 f_m (2.8–4.1 kHz, on the modes above); the crack's
     // loss varies smoothly with the load position over the whole contact
     // (26.8° of pinion angle against the pit's 15.4°). A single pitted tooth
     // is as localised a fault as a cracked one; asserted within ±3 dB.
-    let (all_c, all_p) = (acc_sidebands(&c, 1..=6), acc_sidebands(&p, 1..=6));
     assert!(
         db(all_p / all_c).abs() <= 3.0,
         "f_m..6f_m: pit {all_p:.3e}, crack {all_c:.3e}"

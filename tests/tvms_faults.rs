@@ -369,8 +369,10 @@ fn broken_tooth_carries_nothing_above_the_break() {
 
 #[test]
 fn eccentricity_modulates_the_kinematic_error_at_the_shaft_rate() {
-    // A pinion run-out e gives every pair the LOA error e sin(θ − φ): one cycle
-    // per pinion revolution, amplitude e.
+    // A pinion run-out e at φ from tooth 0's centre line towards tooth 1 gives
+    // every pair the LOA error e sin(θ − φ + α_w) (its offset's component along
+    // the line of action, which leans α_w off the normal of the centre line):
+    // one cycle per pinion revolution, amplitude e.
     let f = ToothFaults {
         eccentricity: Some(geartwin::gear::Eccentricity {
             eccentricity_m: 10e-6,
@@ -381,7 +383,7 @@ fn eccentricity_modulates_the_kinematic_error_at_the_shaft_rate() {
     let ms = MeshStiffness::new(&with_pinion_faults(f), &TvmsOptions::default()).unwrap();
     let s = geartwin::stiffness::sweep::sweep(&ms, 40.0, 0.0, 2.0 * PI, 2300);
     for row in &s.rows {
-        let want = -10e-6 * (row.angle_rad - 0.3).sin();
+        let want = -10e-6 * (row.angle_rad - 0.3 + ms.geometry.working_pressure_angle_rad).sin();
         assert!((row.unloaded_te_m - want).abs() < 1e-15, "θ {}", row.angle_rad);
     }
 }

@@ -11,7 +11,7 @@
 //! 5. the comparisons lumped vs contact and healthy vs cracked (text + PNG);
 //! 6. a headless rendering of the cracked rig (PNG);
 //! 7. the diagnosis of a shipped concealed-effect recording
-//!    (`assets/recordings/eccentricity_pinion`: a 3 µm pinion run-out under
+//!    (`assets/recordings/eccentricity_pinion`: a 6 µm pinion run-out under
 //!    10 % noise) against the nominal scene.
 //!
 //! Then the index. A step that fails stops the demo with its error; the index

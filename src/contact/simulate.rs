@@ -173,6 +173,17 @@ pub fn simulate_contact(
     let (mut n_candidates, mut n_contacts) = (0usize, 0usize);
     let started = Instant::now();
     let report_every = (total_steps / 100).max(1);
+    // Accelerometers average over the sample period T, as the lumped models'
+    // do (`lumped::simulate_with_motion`): sample k holds the mean pinion
+    // acceleration over [t_k − T/2, t_k + T/2), i.e. [v(t_k + T/2) − v(t_k − T/2)]/T
+    // of the symplectic steps v_{j+1} = v_j + a_j Δt, each step weighted by its
+    // overlap with the window (a step straddles two windows when the per-sample
+    // step count is odd). Point samples of the stepwise tooth force alias each
+    // pair's entry and exit by where it falls between two samples.
+    // Per sample: Σ w a_x, Σ w a_y, Σ w (the window's covered steps).
+    let mut mean_acc = vec![[0.0f64; 3]; samples];
+    let first_recorded = settle_samples * per_sample;
+    let half_window = per_sample as f64 / 2.0;
     let mut state = start;
     for step in 0..total_steps {
         let t = t0 + step as f64 * dt;
@@ -198,12 +209,32 @@ pub fn simulate_contact(
         if !state_is_finite(&state) {
             return Err(ContactError::Diverged { time_s: t });
         }
-        if step >= settle_samples * per_sample && (step - settle_samples * per_sample) % per_sample == 0 {
-            let k = (step - settle_samples * per_sample) / per_sample;
+        {
+            // This step's interval [i, i + 1) in steps from the first sample.
+            let i = step as f64 - first_recorded as f64;
             let a = [forces.pinion[0] / pin[0], forces.pinion[1] / pin[0]];
+            let (lo, hi) = (
+                ((i + half_window) / per_sample as f64).floor(),
+                ((i + 1.0 + half_window) / per_sample as f64).floor(),
+            );
+            let boundary = hi * per_sample as f64 - half_window;
+            for (k, w) in [
+                (lo, (boundary.min(i + 1.0) - i).max(0.0)),
+                (hi, (i + 1.0 - boundary).min(1.0)),
+            ] {
+                if w > 0.0 && k >= 0.0 && (k as usize) < samples {
+                    let m = &mut mean_acc[k as usize];
+                    m[0] += w * a[0];
+                    m[1] += w * a[1];
+                    m[2] += w;
+                }
+            }
+        }
+        if step >= first_recorded && (step - first_recorded) % per_sample == 0 {
+            let k = (step - first_recorded) / per_sample;
             probes.push(Probes {
-                pinion_acc_x: a[0] * xh[0] + a[1] * xh[1],
-                pinion_acc_y: a[0] * yh[0] + a[1] * yh[1],
+                pinion_acc_x: 0.0, // the window's mean, once it is complete
+                pinion_acc_y: 0.0,
                 dte_m: model.dte_m(t, &state),
                 mesh_force_n: forces.mesh_force_n,
                 pinion_angle_rad: state.pinion[2],
@@ -236,6 +267,13 @@ pub fn simulate_contact(
         }
     }
     progress(1.0);
+    // A window the run does not cover whole (the first one without a settling
+    // time) is the mean over the steps it has.
+    for (p, m) in probes.iter_mut().zip(&mean_acc) {
+        let a = [m[0] / m[2], m[1] / m[2]];
+        p.pinion_acc_x = a[0] * xh[0] + a[1] * xh[1];
+        p.pinion_acc_y = a[0] * yh[0] + a[1] * yh[1];
+    }
     stats.steps = total_steps;
     stats.wall_s = started.elapsed().as_secs_f64();
     stats.candidates_per_step = n_candidates as f64 / total_steps.max(1) as f64;
