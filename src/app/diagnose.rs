@@ -78,6 +78,9 @@ pub fn run(args: &DiagnoseArgs) -> Result<String> {
         d.fit[1],
         started.elapsed().as_secs_f64()
     );
+    if diagnose::profile::enabled() {
+        let _ = writeln!(out, "profile: {}", diagnose::profile::summary());
+    }
     for f in &d.findings {
         let _ = writeln!(out, "  {}", report::finding_sentence(f));
     }

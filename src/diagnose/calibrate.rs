@@ -84,12 +84,13 @@ fn spec_at(base: &ModelSpec, scale: f64, zeta: f64) -> ModelSpec {
     s
 }
 
-/// The model with the fitted acquisition delay, its calibration record and
-/// its run (the base every later gain is measured from).
+/// The model with the fitted acquisition delay, its calibration record, its
+/// run (the base every later gain is measured from) and its run over the fit
+/// half (the first round's reference), the two runs in parallel.
 pub fn calibrate_delay(
     ev: &Evaluator,
     nominal: &Evaluated,
-) -> Result<(ModelSpec, Calibrated, Evaluated), DiagnoseError> {
+) -> Result<(ModelSpec, Calibrated, Evaluated, Evaluated), DiagnoseError> {
     let bound = delay_bound_s(ev);
     let tau = fit_delay(ev.rec, &nominal.sync, ev.sample_rate_hz, bound);
     let mut delayed = ev.base.clone();
@@ -100,8 +101,11 @@ pub fn calibrate_delay(
         fitted: tau,
         bounds: [-bound, bound],
     };
-    let run = ev.run_spec(&delayed, Vec::new())?;
-    Ok((delayed, delay, run))
+    let (run, fit_run) = rayon::join(
+        || ev.run_spec(&delayed, Vec::new()),
+        || ev.fit_run_spec(&delayed, Vec::new()),
+    );
+    Ok((delayed, delay, run?, fit_run?))
 }
 
 /// Mesh stiffness scale and damping ratio about `ev.base` (whose run is

@@ -21,11 +21,12 @@
 //!   the order lines without new runs, then one run checks them.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
+use std::sync::Arc;
 
 use rustfft::num_complex::Complex64;
 
 use super::effects::{Effect, Shaft};
-use super::model::ModelSpec;
+use super::model::{ModelSpec, SimSignals};
 use super::objective::{counted, objective, weights};
 use super::sync::{Half, ShaftClock, SyncSpectra};
 use super::DiagnoseError;
@@ -89,6 +90,9 @@ pub struct Evaluated {
     pub sync: SyncSpectra,
     /// J on the whole recording, half A, half B.
     pub j: [f64; 3],
+    /// The signals of a run over the whole recording (None for a fit-half
+    /// run): kept so that the report's before and after signals are not run again.
+    pub signals: Option<Arc<SimSignals>>,
 }
 
 impl Evaluated {
@@ -123,13 +127,21 @@ impl Evaluator<'_> {
     pub fn run_spec(&self, spec: &ModelSpec, effects: Vec<Effect>) -> Result<Evaluated, DiagnoseError> {
         let sim = spec.simulate(self.samples, self.sample_rate_hz)?;
         let sync = self.clock.analyse(&sim.channels)?;
-        Ok(self.score(sync, effects))
+        Ok(Evaluated {
+            signals: Some(Arc::new(sim)),
+            ..self.score(sync, effects)
+        })
     }
 
     /// Scores a synchronous picture.
     pub fn score(&self, sync: SyncSpectra, effects: Vec<Effect>) -> Evaluated {
         let j = [Half::All, Half::A, Half::B].map(|h| objective(self.rec, &sync, h).0);
-        Evaluated { effects, sync, j }
+        Evaluated {
+            effects,
+            sync,
+            j,
+            signals: None,
+        }
     }
 
     /// Runs `spec` over the fit half only: its picture holds that half's
@@ -147,6 +159,7 @@ impl Evaluator<'_> {
             effects,
             sync,
             j: [f64::NAN, ja, f64::NAN],
+            signals: None,
         })
     }
 
@@ -177,6 +190,7 @@ impl Evaluator<'_> {
                 effects,
                 sync: self.rec.clone(),
                 j: [f64::INFINITY; 3],
+                signals: None,
             }),
             Err(e) => Err(e),
         }

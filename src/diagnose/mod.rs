@@ -29,6 +29,7 @@ pub mod fit;
 pub mod locate;
 pub mod model;
 pub mod objective;
+pub mod profile;
 pub mod report;
 pub mod sync;
 
@@ -345,20 +346,34 @@ pub fn diagnose(
     progress: Progress,
 ) -> Result<Diagnosis, DiagnoseError> {
     progress("aligning: tacho, speed profile");
+    profile::reset();
+    let mut clock = std::time::Instant::now();
+    let mut lap = |name: &str| {
+        profile::step(name, clock.elapsed().as_secs_f64());
+        clock = std::time::Instant::now();
+    };
     let al = align(rig, rec, opts)?;
+    lap("align");
     let (n, fs) = (al.samples, al.sample_rate_hz);
     let nominal = al.nominal.clone();
     let rec_sync = &al.rec_sync;
     progress("simulating the nominal model");
     let ev0 = al.evaluator(nominal.clone());
     let uncalibrated = ev0.run_spec(&nominal, Vec::new())?;
+    lap("nominal");
+    // The base's run over the fit half, the reference of the next round's
+    // fits: None where it must be run (at the start of a round).
+    let mut base_fit: Option<Evaluated>;
     let (base_spec, mut calibration, calibrated) = if opts.calibrate {
         progress("calibrating the acquisition delay");
-        let (spec, delay, run) = calibrate::calibrate_delay(&ev0, &uncalibrated)?;
+        let (spec, delay, run, fit_run) = calibrate::calibrate_delay(&ev0, &uncalibrated)?;
+        base_fit = Some(fit_run);
         (spec, vec![delay], run)
     } else {
+        base_fit = None;
         (nominal.clone(), Vec::new(), uncalibrated.clone())
     };
+    lap("delay");
     let mut ev = Evaluator {
         base: base_spec.clone(),
         ..ev0
@@ -396,23 +411,29 @@ pub fn diagnose(
                 ""
             }
         ));
-        let base_fit = ev.run(Vec::new())?;
+        let reference = match base_fit.take() {
+            Some(b) => b,
+            None => ev.run(Vec::new())?,
+        };
+        type Fitted = Result<(Evaluated, Evaluated), DiagnoseError>;
         let (fitted, recalibrated) = rayon::join(
-            || -> Vec<(CandidateKind, String, Result<Evaluated, DiagnoseError>)> {
+            || -> Vec<(CandidateKind, String, Fitted)> {
                 candidates
                     .into_par_iter()
                     .map(|(kind, evidence)| {
                         // Fitted on half A; then one run over the whole recording to judge it on half B.
-                        let r = fit::fit_candidate(&ev, &base, &base_fit, kind).and_then(|e| ev.run_full(e.effects));
+                        let r = fit::fit_candidate(&ev, &base, &reference, kind)
+                            .and_then(|e| Ok((ev.run_full(e.effects.clone())?, e)));
                         (kind, evidence, r)
                     })
                     .collect()
             },
             || stiffness_open.then(|| calibrate::stiffness_and_damping(&ev, &base)),
         );
-        let mut best: Option<(f64, String, Evaluated, CandidateKind)> = None;
+        lap(&format!("round {}", round + 1));
+        let mut best: Option<(f64, String, Evaluated, CandidateKind, Evaluated)> = None;
         for (kind, evidence, r) in fitted {
-            let e = r?;
+            let (e, on_fit_half) = r?;
             let gain = base.j[2] - e.j[2];
             tried.push(CandidateScore {
                 round: round + 1,
@@ -424,7 +445,7 @@ pub fn diagnose(
             // Ranked by the held-out gain over its own threshold.
             let margin = gain / keep_gain(kind);
             if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| margin > b.0 / keep_gain(b.3)) {
-                best = Some((gain, evidence, e, kind));
+                best = Some((gain, evidence, e, kind, on_fit_half));
             }
         }
         if let Some(r) = recalibrated {
@@ -452,7 +473,7 @@ pub fn diagnose(
                 continue;
             }
         }
-        let Some((gain, evidence, e, kind)) = best.filter(|b| b.0 > keep_gain(b.3)) else {
+        let Some((gain, evidence, e, kind, on_fit_half)) = best.filter(|b| b.0 > keep_gain(b.3)) else {
             break;
         };
         let Some(effect) = e.effects.last().cloned() else { break };
@@ -466,6 +487,13 @@ pub fn diagnose(
         });
         effect.apply(&mut ev.base)?;
         kept.push(effect);
+        // The candidate's last fit-half run is the updated base's: the same model.
+        if on_fit_half.effects == e.effects {
+            base_fit = Some(Evaluated {
+                effects: Vec::new(),
+                ..on_fit_half
+            });
+        }
         base = Evaluated {
             effects: Vec::new(),
             ..e
@@ -473,8 +501,16 @@ pub fn diagnose(
     }
     findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
     progress("simulating the calibrated nominal and the updated model");
-    let (before_sim, final_sim) = rayon::join(|| before_spec.simulate(n, fs), || ev.base.simulate(n, fs));
+    // Both were run over the whole recording already (their Evaluated keep the signals).
+    let signals = |run: &Evaluated, spec: &ModelSpec| -> Result<SimSignals, DiagnoseError> {
+        match &run.signals {
+            Some(s) => Ok((**s).clone()),
+            None => spec.simulate(n, fs),
+        }
+    };
+    let (before_sim, final_sim) = rayon::join(|| signals(&before_run, &before_spec), || signals(&base, &ev.base));
     let (before_sim, final_sim) = (before_sim?, final_sim?);
+    lap("final runs");
     let fit = [
         objective::fit_metric(rec_sync, &before_run.sync),
         objective::fit_metric(rec_sync, &base.sync),

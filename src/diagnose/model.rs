@@ -172,6 +172,10 @@ impl ModelSpec {
 
     /// Runs the model for `samples` samples at `sample_rate_hz`.
     pub fn simulate(&self, samples: usize, sample_rate_hz: f64) -> Result<SimSignals, DiagnoseError> {
+        super::profile::MODEL_RUNS.time(samples, || self.simulate_untimed(samples, sample_rate_hz))
+    }
+
+    fn simulate_untimed(&self, samples: usize, sample_rate_hz: f64) -> Result<SimSignals, DiagnoseError> {
         let rig = self.scaled_rig();
         let tvms = TvmsOptions::default();
         let err =
@@ -183,19 +187,25 @@ impl ModelSpec {
                     .into(),
             )),
             ModelChoice::Lumped6 => {
-                let mut m = Lumped6::from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || Lumped6::from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
             ModelChoice::Lumped8 => {
-                let mut m = Lumped8::from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || Lumped8::from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.pair.set_speed_schedule(self.schedule);
                 m.pair.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
             ModelChoice::Lumped12 => {
-                let mut m = lumped12_from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || lumped12_from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -206,7 +216,9 @@ impl ModelSpec {
                     slices: Some(20),
                     ..tvms
                 };
-                let mut m = Lumped18::from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || Lumped18::from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -226,7 +238,11 @@ impl ModelSpec {
             settle_s: SETTLE_S,
             ..SimOptions::new(samples as f64 / sample_rate_hz, fast)
         };
-        let sim = simulate(model, &opts).map_err(|e| DiagnoseError::Model(format!("simulation: {e}")))?;
+        let sim = super::profile::INTEGRATIONS
+            .time(samples, || simulate(model, &opts))
+            .map_err(|e| DiagnoseError::Model(format!("simulation: {e}")))?;
+        super::profile::SOLVER_STEPS.fetch_add(sim.stats.steps as u64, std::sync::atomic::Ordering::Relaxed);
+        super::profile::RHS_EVALS.fetch_add(sim.stats.rhs_evals as u64, std::sync::atomic::Ordering::Relaxed);
         let rec = &sim.recording;
         let pinion_link = self.link_of(Shaft::Pinion)?;
         let mut channels = Vec::new();

@@ -231,27 +231,27 @@ impl ShaftClock {
 
     /// `x` less the part synchronous with `shaft` that `set` holds (its order
     /// lines 1..=K put back on the time axis at the shaft's angle).
+    ///
+    /// The synchronous part g(u) = Re Σ_k X(k) e^{2πiku} (u the shaft's angle
+    /// in revolutions) is band-limited, so it is tabulated with its derivative
+    /// on [`DEFLATION_POINTS_PER_PERIOD`] points per period of order K by two
+    /// inverse FFTs and taken at each sample's angle by cubic Hermite
+    /// interpolation (O(1) a sample instead of the O(K) of the direct sum).
     fn deflated(&self, x: &[f64], set: &OrderSet, shaft: usize) -> Vec<f64> {
         let per_pinion_rev = if shaft == 0 {
             1.0
         } else {
             self.teeth[0] as f64 / self.teeth[1] as f64
         };
+        let table = SyncTable::new(&set.coef);
         x.iter()
             .zip(&self.pinion_revs)
             .map(|(&v, &revs)| {
-                if !revs.is_finite() {
-                    return v;
+                if revs.is_finite() {
+                    v - table.at(revs * per_pinion_rev)
+                } else {
+                    v
                 }
-                let theta = std::f64::consts::TAU * revs * per_pinion_rev;
-                let step = Complex64::from_polar(1.0, theta);
-                let mut turn = step;
-                let mut sum = 0.0;
-                for c in set.coef.iter().skip(1) {
-                    sum += (c * turn).re;
-                    turn *= step;
-                }
-                v - sum
             })
             .collect()
     }
@@ -268,6 +268,11 @@ impl ShaftClock {
     /// Monitoring*, 2011, §5.2.3). The mesh harmonics, synchronous with both,
     /// stay in the pinion's TSA and leave the gear's.
     pub fn analyse(&self, channels: &[(String, Vec<f64>)]) -> Result<SyncSpectra, DiagnoseError> {
+        let samples = channels.iter().map(|c| c.1.len()).sum();
+        super::profile::ANALYSES.time(samples, || self.analyse_untimed(channels))
+    }
+
+    fn analyse_untimed(&self, channels: &[(String, Vec<f64>)]) -> Result<SyncSpectra, DiagnoseError> {
         let hz = self.shaft_hz();
         let mut sets = Vec::new();
         for (_, x) in channels {
@@ -282,6 +287,56 @@ impl ShaftClock {
             shaft_hz: hz,
             teeth: self.teeth,
         })
+    }
+}
+
+/// Table points per period of the highest order in [`SyncTable`]: 32. Cubic
+/// Hermite interpolation with exact end slopes errs by at most h⁴ max|g⁗|/384
+/// (de Boor, *A Practical Guide to Splines*, 1978, ch. II); for an order-k
+/// line of amplitude |X(k)| with h = 1/(32 K) revolutions that is
+/// |X(k)| (2πk/(32K))⁴/384 ≤ 3.9e-6 |X(k)|, far below the TSA noise and the
+/// model tolerance.
+pub const DEFLATION_POINTS_PER_PERIOD: usize = 32;
+
+/// A band-limited periodic signal g(u) = Re Σ_{k≥1} X(k) e^{2πiku} (u in
+/// revolutions) tabulated with its derivative on a uniform grid.
+struct SyncTable {
+    value: Vec<f64>,
+    slope: Vec<f64>,
+}
+
+impl SyncTable {
+    fn new(coef: &[Complex64]) -> Self {
+        let top = coef.len().saturating_sub(1).max(1);
+        let m = (DEFLATION_POINTS_PER_PERIOD * top).next_power_of_two();
+        let ifft = FftPlanner::<f64>::new().plan_fft_inverse(m);
+        let mut v = vec![Complex64::new(0.0, 0.0); m];
+        let mut d = v.clone();
+        for (k, c) in coef.iter().enumerate().skip(1).take(m / 2 - 1) {
+            v[k] = *c;
+            // d/du of e^{2πiku}, per unit of the table step 1/m.
+            d[k] = c * Complex64::new(0.0, std::f64::consts::TAU * k as f64 / m as f64);
+        }
+        ifft.process(&mut v);
+        ifft.process(&mut d);
+        SyncTable {
+            value: v.iter().map(|c| c.re).collect(),
+            slope: d.iter().map(|c| c.re).collect(),
+        }
+    }
+
+    /// g(u).
+    fn at(&self, u: f64) -> f64 {
+        let m = self.value.len();
+        let x = u.rem_euclid(1.0) * m as f64;
+        let j = (x.floor() as usize).min(m - 1);
+        let s = x - j as f64;
+        let j1 = (j + 1) % m;
+        let (s2, s3) = (s * s, s * s * s);
+        (2.0 * s3 - 3.0 * s2 + 1.0) * self.value[j]
+            + (s3 - 2.0 * s2 + s) * self.slope[j]
+            + (-2.0 * s3 + 3.0 * s2) * self.value[j1]
+            + (s3 - s2) * self.slope[j1]
     }
 }
 
@@ -421,6 +476,34 @@ mod tests {
 
     /// Newton on a quartic from within a sample converges to rounding.
     const ROOT_TOLERANCE_S: f64 = 1e-12;
+
+    /// The tabulated synchronous part against the direct sum of its lines:
+    /// within the interpolation bound of [`DEFLATION_POINTS_PER_PERIOD`]
+    /// (3.9e-6 of Σ|X(k)|; 1e-5 allows for rounding).
+    const TABLE_TOLERANCE: f64 = 1e-5;
+
+    #[test]
+    fn sync_table_matches_the_direct_sum_of_the_order_lines() {
+        let coef: Vec<Complex64> = (0..=731)
+            .map(|k| Complex64::from_polar(1.0 / (1.0 + k as f64 * 0.01), 0.37 * k as f64))
+            .collect();
+        let table = SyncTable::new(&coef);
+        let total: f64 = coef.iter().skip(1).map(|c| c.norm()).sum();
+        for i in 0..2000 {
+            let u = 0.8137 * i as f64 - 3.3;
+            let direct: f64 = coef
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(k, c)| (c * Complex64::from_polar(1.0, std::f64::consts::TAU * k as f64 * u)).re)
+                .sum();
+            assert!(
+                (table.at(u) - direct).abs() < TABLE_TOLERANCE * total,
+                "u = {u}: {} vs {direct}",
+                table.at(u)
+            );
+        }
+    }
 
     #[test]
     fn profile_pulse_times_are_the_roots_of_the_fitted_angle() {

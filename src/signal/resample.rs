@@ -56,9 +56,18 @@ pub fn decimate(x: &[f64], factor: usize) -> Result<Vec<f64>, SignalError> {
     let mut out = Vec::with_capacity(out_len);
     for k in 0..out_len {
         let centre = (k * factor) as isize;
+        let start = centre - half;
         let mut acc = 0.0;
-        for (t, h) in taps.iter().enumerate() {
-            acc += h * at(centre + t as isize - half);
+        if start >= 0 && start + taps.len() as isize <= n {
+            // Inside: no mirroring, the same sum in the same order.
+            let window = &x[start as usize..start as usize + taps.len()];
+            for (h, v) in taps.iter().zip(window) {
+                acc += h * v;
+            }
+        } else {
+            for (t, h) in taps.iter().enumerate() {
+                acc += h * at(start + t as isize);
+            }
         }
         out.push(acc);
     }
