@@ -295,7 +295,10 @@ pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Align
     let rms = (pulses.iter().zip(&smooth).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / pulses.len() as f64).sqrt();
     // Quantised to the sample, pulses scatter by 1/√12 of a sample about the
     // true crossings; a profile within one sample of them is the cleaner clock.
-    let clock_pulses = if rms * fs <= SMOOTH_CLOCK_SAMPLES {
+    // The profile's first pulse can fall a hair before the first sample when
+    // the recording starts on a pulse: it is only the clock inside the record.
+    let inside = smooth.iter().all(|t| *t >= 0.0 && *t <= (n.max(1) - 1) as f64 / fs);
+    let clock_pulses = if rms * fs <= SMOOTH_CLOCK_SAMPLES && inside {
         smooth
     } else {
         pulses

@@ -2,14 +2,21 @@
 //! the rig cannot hold (unbalance, a housing sensor, the calibration's stiffness
 //! scale) and the recording's speed profile; simulated like `geartwin simulate`
 //! (8× oversampled, decimated through the anti-aliasing filter) into the
-//! recording's accelerometer channels at its sample times.
+//! recording's accelerometer channels at its sample times, but with the
+//! accelerations sampled as interval means ([`AccelerationSampling::IntervalMean`]):
+//! point samples of the mesh force's jumps moved by whole fast samples with
+//! sub-sample shifts of the contact switches, which made two runs that differ
+//! by a micrometre of eccentricity differ by one-sample pulses in a random
+//! third of the revolutions — larger than the eccentricity's own response at
+//! most orders, different on the two halves of a recording, and reproducible
+//! only by a model that shares the generator's sample grid.
 
 use super::effects::Shaft;
 use super::DiagnoseError;
 use crate::gear::{GearSpec, ToothFaults};
 use crate::lumped::{
-    housing_channel_prefix, lumped12_from_rig, simulate, HousingSensor, Lumped18, Lumped6, Lumped8, LumpedModel,
-    MassUnbalance, SimOptions, SpeedSchedule,
+    housing_channel_prefix, lumped12_from_rig, simulate, AccelerationSampling, HousingSensor, Lumped18, Lumped6,
+    Lumped8, LumpedModel, MassUnbalance, SimOptions, SpeedSchedule,
 };
 use crate::scene::{Axis, ProbeKind, Rig};
 use crate::signal::resample::decimate;
@@ -236,6 +243,7 @@ impl ModelSpec {
         let fast = sample_rate_hz * MODEL_OVERSAMPLE as f64;
         let opts = SimOptions {
             settle_s: SETTLE_S,
+            acceleration: AccelerationSampling::IntervalMean,
             ..SimOptions::new(samples as f64 / sample_rate_hz, fast)
         };
         let sim = super::profile::INTEGRATIONS

@@ -39,7 +39,9 @@ pub use params::{
     equivalent_mass_kg, rig_a_mesh_spec, GearBody, MeshParams, OperatingPoint, RadialSupport, SpeedSchedule,
     TorsionalCoupling,
 };
-pub use simulate::{simulate, simulate_with_motion, InitialState, IntegratorChoice, SimOptions, Simulation};
+pub use simulate::{
+    simulate, simulate_with_motion, AccelerationSampling, InitialState, IntegratorChoice, SimOptions, Simulation,
+};
 pub use spatial::{SpatialPair, SpatialParams};
 pub use statics::{static_equilibrium, StaticOptions, StaticSolution};
 pub use unbalance::{MassUnbalance, UnbalancedBody};

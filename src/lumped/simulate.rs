@@ -58,6 +58,26 @@ pub enum InitialState {
     Given(Vec<f64>),
 }
 
+/// How the acceleration channels are sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AccelerationSampling {
+    /// The acceleration at each sample time (default).
+    #[default]
+    Point,
+    /// The mean acceleration over the two sample intervals about each sample
+    /// time, (v(t_{k+1}) − v(t_{k−1})) / (2/f_s), from the velocities of the
+    /// same points (one-sided at the ends). The mesh force jumps where a tooth
+    /// pair enters or leaves contact, and a point sample of a jump moves by a
+    /// whole sample when the jump crosses a sample time: two runs whose jumps
+    /// differ by a small fraction of a sample (a micrometre of eccentricity
+    /// shifts them by ~1 % of a sample at 204.8 kHz) then differ by a
+    /// one-sample pulse of the jump's height in a random few revolutions. The
+    /// interval mean moves continuously with the jump (as an accelerometer's
+    /// integrating anti-aliasing front end does), at the price of a
+    /// sinc(2f/f_s) roll-off: −0.05 dB at 6 kHz for f_s = 204.8 kHz.
+    IntervalMean,
+}
+
 /// Options of [`simulate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
@@ -74,6 +94,8 @@ pub struct SimOptions {
     /// Rate at which [`simulate_with_motion`] captures the gears' motion, Hz;
     /// every ⌈f_s / rate⌉-th sample is kept (default `None`: no capture).
     pub motion_rate_hz: Option<f64>,
+    /// Acceleration sampling (default [`AccelerationSampling::Point`]).
+    pub acceleration: AccelerationSampling,
 }
 
 impl SimOptions {
@@ -86,6 +108,7 @@ impl SimOptions {
             integrator: IntegratorChoice::default(),
             initial: InitialState::Static,
             motion_rate_hz: None,
+            acceleration: AccelerationSampling::Point,
         }
     }
 }
@@ -174,6 +197,9 @@ pub fn simulate_with_motion<M: LumpedModel>(
     let mut dy = vec![0.0; dim];
     let motion_stride = motion_stride(opts)?;
     let mut motion = Vec::with_capacity(motion_stride.map_or(0, |s| n / s + 1));
+    let mean = opts.acceleration == AccelerationSampling::IntervalMean;
+    // Velocities of the acceleration probes (interval mean only).
+    let (mut velocity, mut extra_velocity): (Vec<[f64; 2]>, Vec<f64>) = (Vec::new(), Vec::new());
     stats += integrator.sample(model, 0.0, &mut y, opts.sample_rate_hz, n, &mut |k, t, state| {
         if motion_stride.is_some_and(|s| k % s == 0) {
             motion.push(model.pair_motion(t, state));
@@ -181,8 +207,35 @@ pub fn simulate_with_motion<M: LumpedModel>(
         model.rhs(t, state, &mut dy);
         probes.push(model.probes(t, state, &dy));
         model.extra_probes(t, state, &dy, &mut extra);
+        if mean {
+            // Every model's acceleration probes read q̈ of a coordinate, the
+            // velocity part of dy: handed the state in its place they read q̇.
+            let v = model.probes(t, state, state);
+            velocity.push([v.pinion_acc_x, v.pinion_acc_y]);
+            model.extra_probes(t, state, state, &mut extra_velocity);
+        }
     })?;
     stats.rhs_evals += n;
+    if mean {
+        let h = 1.0 / opts.sample_rate_hz;
+        let m = extra_names.len();
+        for c in 0..2 {
+            let a = interval_mean(&velocity.iter().map(|v| v[c]).collect::<Vec<_>>(), h);
+            for (p, a) in probes.iter_mut().zip(a) {
+                if c == 0 {
+                    p.pinion_acc_x = a;
+                } else {
+                    p.pinion_acc_y = a;
+                }
+            }
+        }
+        for c in 0..m {
+            let v: Vec<f64> = extra_velocity.iter().skip(c).step_by(m).copied().collect();
+            for (k, a) in interval_mean(&v, h).into_iter().enumerate() {
+                extra[k * m + c] = a;
+            }
+        }
+    }
     let mut recording = probe_recording(&probes, model.operating(), opts.sample_rate_hz)?;
     let m = extra_names.len();
     for (c, (name, quantity, unit)) in extra_names.iter().enumerate() {
@@ -197,6 +250,22 @@ pub fn simulate_with_motion<M: LumpedModel>(
         },
         motion,
     ))
+}
+
+/// The mean derivative over the two intervals about each sample of `v`
+/// (sampled every `h` s): (v_{k+1} − v_{k−1}) / 2h, one-sided at the ends.
+fn interval_mean(v: &[f64], h: f64) -> Vec<f64> {
+    let n = v.len();
+    (0..n)
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(n.saturating_sub(1)));
+            if b > a {
+                (v[b] - v[a]) / ((b - a) as f64 * h)
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 /// Samples between two motion captures, ⌈f_s / rate⌉ (None: no capture).
@@ -271,4 +340,28 @@ pub fn tacho_pulses(angles_rad: &[f64], step_rad: f64) -> Vec<f64> {
         prev = a;
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rounding of a difference quotient of O(1) values over h = 1/204 800 s:
+    /// ~1e-16 / h relative to ω ≈ 1e-11 of the amplitude.
+    const QUOTIENT_TOLERANCE: f64 = 1e-9;
+
+    /// The interval mean of v = sin ωt is exactly ω cos(ωt) sinc(ωh)
+    /// (sin(ω(t+h)) − sin(ω(t−h)) = 2 cos ωt sin ωh): the sinc(2f/f_s) roll-off
+    /// stated in [`AccelerationSampling::IntervalMean`].
+    #[test]
+    fn interval_mean_of_a_sine_is_its_derivative_times_the_sinc() {
+        let (fs, f) = (204_800.0, 6000.0);
+        let (h, w) = (1.0 / fs, std::f64::consts::TAU * f);
+        let v: Vec<f64> = (0..1000).map(|k| (w * k as f64 * h).sin()).collect();
+        let a = interval_mean(&v, h);
+        for (k, a) in a.iter().enumerate().skip(1).take(998) {
+            let exact = w * (w * k as f64 * h).cos() * (w * h).sin() / (w * h);
+            assert!((a - exact).abs() < QUOTIENT_TOLERANCE * w, "sample {k}: {a} vs {exact}");
+        }
+    }
 }
