@@ -74,6 +74,11 @@ pub enum DiagnoseError {
 /// (`concealed::cases`): the largest held-out gain of a mesh-only effect was 33
 /// (profile deviation of the pinion), of any other 10 (pinion eccentricity);
 /// each threshold is twice its class's largest control gain, rounded up.
+/// Those gains were measured with point-sampled model accelerations; with
+/// interval means ([`crate::lumped::AccelerationSampling::IntervalMean`]) the
+/// largest control gains are 1.3 and 1.4 (support stiffness of the pinion on
+/// both), so the thresholds now stand far above the null; they are kept until
+/// more controls are measured.
 pub const KEEP_GAIN_MESH_ONLY: f64 = 70.0;
 /// Held-out gain an effect with a signature off the mesh harmonics (shaft
 /// orders, sidebands: eccentricity, unbalance, localised tooth faults) must
