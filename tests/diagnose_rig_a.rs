@@ -61,10 +61,23 @@ fn control_recording_has_no_finding_above_one_half() {
     assert_eq!(r["calibration"][0]["parameter"], "acquisition_delay_s");
 }
 
+/// The shipped 4 s pinion eccentricity (6 µm at 40° from tooth 0 towards
+/// tooth 1, lumped18, 10 % noise, speed drift), diagnosed by lumped6 through the
+/// CLI: found first, size within 20 %, phase within 20° (measured 6.5 µm at
+/// 41.9°). 3 µm is not found: with the accelerations sampled as interval means
+/// (`AccelerationSampling`) its signature — sidebands of the mesh harmonics
+/// near the pinion's y mode, ≈ 0.25 m/s² per µm and line against a TSA noise
+/// of ≈ 0.8 m/s² a line — stays below the 5σ location bar in 4 s at 10 % noise
+/// (its earlier finding rode on the point-sampling artefact).
 #[test]
 fn pinion_eccentricity_is_found_first_with_its_size_within_20_percent() {
     let truth = cases().into_iter().find(|c| c.name == "eccentricity_pinion").unwrap();
-    let Effect::GearEccentricity { eccentricity_m, .. } = truth.effects[0] else {
+    let Effect::GearEccentricity {
+        eccentricity_m,
+        phase_rad,
+        ..
+    } = truth.effects[0]
+    else {
         panic!("the CI case is an eccentricity")
     };
     let out = tmp("eccentricity");
@@ -75,6 +88,9 @@ fn pinion_eccentricity_is_found_first_with_its_size_within_20_percent() {
     let um = first["parameters"]["eccentricity_um"].as_f64().unwrap();
     let err = (um * 1e-6 / eccentricity_m - 1.0).abs();
     assert!(err < PARAMETER_TOLERANCE, "{um} µm against {} µm", eccentricity_m * 1e6);
+    let deg = first["parameters"]["phase_deg"].as_f64().unwrap();
+    let off = (deg - phase_rad.to_degrees() + 540.0).rem_euclid(360.0) - 180.0;
+    assert!(off.abs() < 20.0, "phase {deg}° against {}°", phase_rad.to_degrees());
     // One metric for fitting and reporting: the kept effect lowers it.
     assert!(r["fit"]["after"].as_f64().unwrap() < r["fit"]["before"].as_f64().unwrap());
 }
@@ -205,6 +221,19 @@ fn parameter_error(truth: &Effect, found: &Effect) -> Option<f64> {
         (SupportStiffness { shaft: a, k_n_per_m: x }, SupportStiffness { shaft: b, k_n_per_m: y }) if a == b => {
             Some(y / x - 1.0)
         }
+        (
+            ToothPitting {
+                shaft: a,
+                tooth: t,
+                area_m2: x,
+            },
+            ToothPitting {
+                shaft: b,
+                tooth: u,
+                area_m2: y,
+            },
+        ) if a == b && t == u => Some(y / x - 1.0),
+        (ToothFriction { coefficient: x }, ToothFriction { coefficient: y }) => Some(y / x - 1.0),
         _ => (truth.name() == found.name() && truth.shaft() == found.shaft()).then_some(f64::NAN),
     }
 }
@@ -220,13 +249,15 @@ fn diagnose_case(rig18: &geartwin::scene::Rig, rig6: &geartwin::scene::Rig, case
 
 /// The concealed-case proof (4 s recordings, issue 5 §5): prints the table and
 /// checks what this branch claims: no finding above 0.5 on the controls;
-/// pinion eccentricity, support stiffness and tooth crack found first with
-/// their key parameter within 20 % and the fit at least halved.
+/// support stiffness and pinion tooth crack found first with their key
+/// parameter within 20 % and the fit at least halved.
 #[test]
 #[ignore = "minutes: generates and diagnoses the 4 s concealed cases"]
 fn concealed_cases_are_diagnosed() {
     let rig18 = geartwin::scene::load(Path::new("assets/recordings/rig_a_lumped18.urdf")).unwrap();
     let rig6 = geartwin::scene::load(Path::new("scenes/rig_a.urdf")).unwrap();
+    // What is claimed with the accelerations sampled as interval means
+    // (README table).
     let claimed = ["eccentricity_pinion", "support_pinion", "crack_pinion"];
     let mut failures = Vec::new();
     println!("| case | true | found first | parameter error | fit before -> after | s |");

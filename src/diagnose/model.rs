@@ -2,14 +2,21 @@
 //! the rig cannot hold (unbalance, a housing sensor, the calibration's stiffness
 //! scale) and the recording's speed profile; simulated like `geartwin simulate`
 //! (8× oversampled, decimated through the anti-aliasing filter) into the
-//! recording's accelerometer channels at its sample times.
+//! recording's accelerometer channels at its sample times, but with the
+//! accelerations sampled as interval means ([`AccelerationSampling::IntervalMean`]):
+//! point samples of the mesh force's jumps moved by whole fast samples with
+//! sub-sample shifts of the contact switches, which made two runs that differ
+//! by a micrometre of eccentricity differ by one-sample pulses in a random
+//! third of the revolutions — larger than the eccentricity's own response at
+//! most orders, different on the two halves of a recording, and reproducible
+//! only by a model that shares the generator's sample grid.
 
 use super::effects::Shaft;
 use super::DiagnoseError;
 use crate::gear::{GearSpec, ToothFaults};
 use crate::lumped::{
-    housing_channel_prefix, lumped12_from_rig, simulate, HousingSensor, Lumped18, Lumped6, Lumped8, LumpedModel,
-    MassUnbalance, SimOptions, SpeedSchedule,
+    housing_channel_prefix, lumped12_from_rig, simulate, AccelerationSampling, HousingSensor, Lumped18, Lumped6,
+    Lumped8, LumpedModel, MassUnbalance, SimOptions, SpeedSchedule,
 };
 use crate::scene::{Axis, ProbeKind, Rig};
 use crate::signal::resample::decimate;
@@ -172,6 +179,10 @@ impl ModelSpec {
 
     /// Runs the model for `samples` samples at `sample_rate_hz`.
     pub fn simulate(&self, samples: usize, sample_rate_hz: f64) -> Result<SimSignals, DiagnoseError> {
+        super::profile::MODEL_RUNS.time(samples, || self.simulate_untimed(samples, sample_rate_hz))
+    }
+
+    fn simulate_untimed(&self, samples: usize, sample_rate_hz: f64) -> Result<SimSignals, DiagnoseError> {
         let rig = self.scaled_rig();
         let tvms = TvmsOptions::default();
         let err =
@@ -183,19 +194,25 @@ impl ModelSpec {
                     .into(),
             )),
             ModelChoice::Lumped6 => {
-                let mut m = Lumped6::from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || Lumped6::from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
             ModelChoice::Lumped8 => {
-                let mut m = Lumped8::from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || Lumped8::from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.pair.set_speed_schedule(self.schedule);
                 m.pair.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
             ModelChoice::Lumped12 => {
-                let mut m = lumped12_from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || lumped12_from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -206,7 +223,9 @@ impl ModelSpec {
                     slices: Some(20),
                     ..tvms
                 };
-                let mut m = Lumped18::from_rig(&rig, &self.mesh, &tvms).map_err(err)?;
+                let mut m = super::profile::MODEL_BUILDS
+                    .time(0, || Lumped18::from_rig(&rig, &self.mesh, &tvms))
+                    .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -224,9 +243,14 @@ impl ModelSpec {
         let fast = sample_rate_hz * MODEL_OVERSAMPLE as f64;
         let opts = SimOptions {
             settle_s: SETTLE_S,
+            acceleration: AccelerationSampling::IntervalMean,
             ..SimOptions::new(samples as f64 / sample_rate_hz, fast)
         };
-        let sim = simulate(model, &opts).map_err(|e| DiagnoseError::Model(format!("simulation: {e}")))?;
+        let sim = super::profile::INTEGRATIONS
+            .time(samples, || simulate(model, &opts))
+            .map_err(|e| DiagnoseError::Model(format!("simulation: {e}")))?;
+        super::profile::SOLVER_STEPS.fetch_add(sim.stats.steps as u64, std::sync::atomic::Ordering::Relaxed);
+        super::profile::RHS_EVALS.fetch_add(sim.stats.rhs_evals as u64, std::sync::atomic::Ordering::Relaxed);
         let rec = &sim.recording;
         let pinion_link = self.link_of(Shaft::Pinion)?;
         let mut channels = Vec::new();

@@ -59,6 +59,26 @@ pub enum InitialState {
     Given(Vec<f64>),
 }
 
+/// How the acceleration channels are sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AccelerationSampling {
+    /// The mean acceleration over the sample period centred on each sample
+    /// time (default): [v(t_k + T/2) − v(t_k − T/2)] / T, T = 1/f_s, from the
+    /// states integrated to the half-period points. The mesh force jumps where
+    /// a tooth pair enters or leaves contact, and a point sample of a jump
+    /// moves by a whole sample when the jump crosses a sample time: two runs
+    /// whose jumps differ by a small fraction of a sample (a micrometre of
+    /// eccentricity shifts them by ~1 % of a sample at 204.8 kHz) then differ
+    /// by one-sample pulses of the jump's height. The mean moves continuously
+    /// with the jump (as an accelerometer's integrating anti-aliasing front end
+    /// does), at the price of a sinc(f/f_s) roll-off: −0.012 dB at 6 kHz for
+    /// f_s = 204.8 kHz, −3.9 dB at f_s/2.
+    #[default]
+    IntervalMean,
+    /// The acceleration at each sample time (the model's q̈ there).
+    Point,
+}
+
 /// Options of [`simulate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
@@ -75,6 +95,8 @@ pub struct SimOptions {
     /// Rate at which [`simulate_with_motion`] captures the gears' motion, Hz;
     /// every ⌈f_s / rate⌉-th sample is kept (default `None`: no capture).
     pub motion_rate_hz: Option<f64>,
+    /// Acceleration sampling (default [`AccelerationSampling::IntervalMean`]).
+    pub acceleration: AccelerationSampling,
 }
 
 impl SimOptions {
@@ -87,6 +109,7 @@ impl SimOptions {
             integrator: IntegratorChoice::default(),
             initial: InitialState::Static,
             motion_rate_hz: None,
+            acceleration: AccelerationSampling::default(),
         }
     }
 }
@@ -167,18 +190,15 @@ pub fn simulate_with_motion<M: LumpedModel>(
         IntegratorChoice::Rk4 { max_step_s } => Box::new(Rk4::new(dim, *max_step_s)),
         IntegratorChoice::Dopri5(o) => Box::new(Dopri5::new(dim, o.clone())),
     };
-    // Accelerometers average over the sample period T = 1/f_s (a box-car: the
-    // acceleration sample at t_k is [v(t_k + T/2) − v(t_k − T/2)] / T, the
-    // state's central difference over one period). The model's acceleration
-    // jumps where a tooth pair enters or leaves contact; point samples of it
-    // alias those steps by an amount that depends on where each step falls
-    // between two samples — a discontinuous function of the gears' timing,
-    // which made the response to a 1 µm eccentricity non-linear (doubling it
-    // did not double the change). The box-car is continuous in the step times
-    // and its sinc response (−3.9 dB at f_s/2, zeros at k f_s) is the first
-    // stage of the anti-aliasing a data acquisition system applies.
+    // Accelerometers average over the sample period T (see
+    // [`AccelerationSampling::IntervalMean`]): the acceleration sample at t_k is
+    // [v(t_k + T/2) − v(t_k − T/2)] / T, the state's central difference over one
+    // period. Point samples of the stepwise mesh force made the response to a
+    // 1 µm eccentricity non-linear (doubling it did not double the change).
     let period = 1.0 / opts.sample_rate_hz;
-    let mut stats = integrator.advance(model, -opts.settle_s, -0.5 * period, &mut y)?;
+    let mean = opts.acceleration == AccelerationSampling::IntervalMean;
+    let start = if mean { -0.5 * period } else { 0.0 };
+    let mut stats = integrator.advance(model, -opts.settle_s, start, &mut y)?;
     let n = (opts.duration_s * opts.sample_rate_hz).round() as usize;
     let mut probes: Vec<Probes> = Vec::with_capacity(n);
     let extra_names = model.extra_channels();
@@ -186,35 +206,47 @@ pub fn simulate_with_motion<M: LumpedModel>(
     let mut dy = vec![0.0; dim];
     let motion_stride = motion_stride(opts)?;
     let mut motion = Vec::with_capacity(motion_stride.map_or(0, |s| n / s + 1));
-    // Even samples j = 2k at t_k − T/2, odd ones at t_k.
-    let (mut before, mut centre) = (vec![0.0; dim], vec![0.0; dim]);
-    let mut t_centre = 0.0;
-    stats += integrator.sample(
-        model,
-        -0.5 * period,
-        &mut y,
-        2.0 * opts.sample_rate_hz,
-        2 * n + 1,
-        &mut |j, t, state| {
-            if j % 2 == 1 {
-                centre.copy_from_slice(state);
-                t_centre = t;
-                return;
-            }
-            if j > 0 {
-                let k = j / 2 - 1;
-                if motion_stride.is_some_and(|s| k % s == 0) {
-                    motion.push(model.pair_motion(t_centre, &centre));
+    if mean {
+        // Even samples j = 2k at t_k − T/2, odd ones at t_k.
+        let (mut before, mut centre) = (vec![0.0; dim], vec![0.0; dim]);
+        let mut t_centre = 0.0;
+        stats += integrator.sample(
+            model,
+            start,
+            &mut y,
+            2.0 * opts.sample_rate_hz,
+            2 * n + 1,
+            &mut |j, t, state| {
+                if j % 2 == 1 {
+                    centre.copy_from_slice(state);
+                    t_centre = t;
+                    return;
                 }
-                for ((d, after), b) in dy.iter_mut().zip(state).zip(&before) {
-                    *d = (after - b) / period;
+                if j > 0 {
+                    let k = j / 2 - 1;
+                    if motion_stride.is_some_and(|s| k % s == 0) {
+                        motion.push(model.pair_motion(t_centre, &centre));
+                    }
+                    for ((d, after), b) in dy.iter_mut().zip(state).zip(&before) {
+                        *d = (after - b) / period;
+                    }
+                    probes.push(model.probes(t_centre, &centre, &dy));
+                    model.extra_probes(t_centre, &centre, &dy, &mut extra);
                 }
-                probes.push(model.probes(t_centre, &centre, &dy));
-                model.extra_probes(t_centre, &centre, &dy, &mut extra);
+                before.copy_from_slice(state);
+            },
+        )?;
+    } else {
+        stats += integrator.sample(model, 0.0, &mut y, opts.sample_rate_hz, n, &mut |k, t, state| {
+            if motion_stride.is_some_and(|s| k % s == 0) {
+                motion.push(model.pair_motion(t, state));
             }
-            before.copy_from_slice(state);
-        },
-    )?;
+            model.rhs(t, state, &mut dy);
+            probes.push(model.probes(t, state, &dy));
+            model.extra_probes(t, state, &dy, &mut extra);
+        })?;
+        stats.rhs_evals += n;
+    }
     let mut recording = probe_recording(&probes, model.operating(), opts.sample_rate_hz)?;
     let m = extra_names.len();
     for (c, (name, quantity, unit)) in extra_names.iter().enumerate() {
