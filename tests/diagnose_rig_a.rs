@@ -258,7 +258,12 @@ fn concealed_cases_are_diagnosed() {
     let rig6 = geartwin::scene::load(Path::new("scenes/rig_a.urdf")).unwrap();
     // What is claimed with the accelerations sampled as interval means
     // (README table).
-    let claimed = ["eccentricity_pinion", "support_pinion", "crack_pinion"];
+    let claimed = [
+        "eccentricity_pinion",
+        "eccentricity_gear",
+        "support_pinion",
+        "crack_pinion",
+    ];
     let mut failures = Vec::new();
     println!("| case | true | found first | parameter error | fit before -> after | s |");
     for case in cases() {

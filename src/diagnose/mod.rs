@@ -317,8 +317,17 @@ pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Align
         nominal.rig.drive.torque_n_m = t;
         nominal.rig.drive.load_torque_n_m = t * ratio;
     }
+    // The pulses fix the pinion's angle only modulo a revolution: the fit
+    // counts from the first pulse in the record, which is revolution 1 when
+    // the record starts just after a pulse. The gear's angle follows the
+    // pinion's whole angle (θ_g = θ_p / i): one revolution off turns every
+    // gear-side phase by 2π z_p/z_g (98.6° on rig A) and moves gear teeth by
+    // z_p. The model's angle is the one within half a revolution of zero at
+    // the first sample: gear tooth 0 meets pinion tooth 0 in the pinion
+    // revolution that holds t = 0, the convention the simulations use.
+    let phi0_model = phi0 - std::f64::consts::TAU * (phi0 / std::f64::consts::TAU).round();
     nominal.schedule = SpeedSchedule {
-        angle_at_zero_rad: phi0,
+        angle_at_zero_rad: phi0_model,
         drift,
     };
     let model_channels: Vec<String> = rig.channels().iter().map(|s| s.to_string()).collect();
