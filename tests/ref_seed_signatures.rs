@@ -86,10 +86,14 @@ fn seed000_cracked_pinion_adds_shaft_rate_sidebands_and_a_once_per_revolution_im
     );
     // Sidebands at f_m·h ± j·30 Hz, h = 1..6, j = 1..6. The healthy model's 23
     // identical teeth make acc_y mesh-periodic: its sidebands are round-off
-    // (measured 1.4e-17 m²/s⁴, −217 dB re the mesh lines; a real healthy rig has
+    // (measured 1.3e-18 m²/s⁴, −227 dB re the mesh lines; a real healthy rig has
     // run-out and pitch errors the nominal scene does not). The crack's:
-    // 18.3 m²/s⁴, −36 dB re the mesh lines (7.0e4 m²/s⁴). Asserted: ≥ 60 dB
+    // 18.9 m²/s⁴, −36 dB re the mesh lines (7.4e4 m²/s⁴). Asserted: ≥ 60 dB
     // over the healthy model and ≥ −50 dB re the mesh lines.
+    eprintln!(
+        "sidebands: crack {ec:.3e}, healthy {eh:.3e}, mesh {mesh:.3e} m²/s⁴ ({:.1} dB re the mesh lines)",
+        db(ec / mesh)
+    );
     assert!(db(ec / eh) >= 60.0, "crack {ec:.3e} vs healthy {eh:.3e} m²/s⁴");
     assert!(
         db(ec / mesh) >= -50.0,
@@ -117,10 +121,16 @@ fn seed000_cracked_pinion_adds_shaft_rate_sidebands_and_a_once_per_revolution_im
     )
     .unwrap();
     // A healthy residual is round-off (measured 1.6e-8 m/s² RMS, its kurtosis
-    // meaningless); the crack's is 38.9 m/s² RMS, one impulse per revolution:
+    // meaningless); the crack's is 38.7 m/s² RMS, one impulse per revolution:
     // kurtosis 57, FM4 47 (3 for Gaussian noise). Asserted ≥ 10 each.
     assert!(rms(&rh.residual) < 1e-4 * rms(&rc.residual));
     let k = kurtosis(&rc.residual);
+    eprintln!(
+        "residual: healthy {:.2e}, crack {:.2} m/s² RMS, kurtosis {k:.1}, FM4 {:.1}",
+        rms(&rh.residual),
+        rms(&rc.residual),
+        ind.fm4
+    );
     assert!(k >= 10.0, "residual kurtosis {k}");
     assert!(ind.fm4 >= 10.0, "FM4 {}", ind.fm4);
     // Tooth k's centre line crosses the pitch point at pinion angle 2πk/z (rig
@@ -144,17 +154,17 @@ fn seeds002_004_indicators_grow_with_crack_depth() {
     // Here: rig A at 40 N·m, cracks of 0.5, 1.0, 1.5, 2.0 mm on pinion tooth 0.
     //
     // Which signal: the model has no noise, and its raw acc_y is the mesh
-    // waveform (1013 m/s² RMS, kurtosis 5.65 from the pair-switching steps)
+    // waveform (994 m/s² RMS, kurtosis 5.81 from the pair-switching steps)
     // plus the crack's response (5–71 m/s² RMS). The raw RMS grows
-    // monotonically (measured 1012.63 healthy, 1012.96, 1013.92, 1015.46,
-    // 1018.17 m/s²) and is asserted so. The raw kurtosis is NOT monotonic:
-    // 5.64610, 5.64520, 5.64517, 5.65112, 5.67452: the crack's part is
+    // monotonically (measured 993.90 healthy, 994.24, 995.21, 996.76,
+    // 999.50 m/s²) and is asserted so. The raw kurtosis is NOT monotonic:
+    // 5.81006, 5.80901, 5.80859, 5.81405, 5.83685: the crack's part is
     // 0.5–7 % of the raw RMS, and whether adding it raises or lowers
     // E[x⁴]/σ⁴ of a peaky waveform depends on where its impulse falls on
     // that waveform; the kurtosis grows only from 1 mm on. So the kurtosis
     // claim is checked on the TSA residual, which isolates the
-    // once-per-revolution part: its RMS (4.9, 18.6, 38.9, 69.3 m/s²) and its
-    // kurtosis (52.2, 55.1, 57.1, 60.1) both rise with depth. Kurtosis is
+    // once-per-revolution part: its RMS (4.9, 18.5, 38.7, 68.9 m/s²) and its
+    // kurtosis (52.4, 55.3, 57.2, 60.3) both rise with depth. Kurtosis is
     // scale-free, so its rise says the impulse sharpens as it grows, not
     // merely that it grows.
     let depths = [0.5, 1.0, 1.5, 2.0];
@@ -172,6 +182,7 @@ fn seeds002_004_indicators_grow_with_crack_depth() {
     let res_rms: Vec<f64> = res.iter().map(|r| rms(r)).collect();
     let res_kurt: Vec<f64> = res.iter().map(|r| kurtosis(r)).collect();
     let increasing = |v: &[f64]| v.windows(2).all(|w| w[1] > w[0]);
+    eprintln!("raw RMS {raw_rms:.2?}, raw kurtosis {raw_kurt:.5?}, residual RMS {res_rms:.2?}, residual kurtosis {res_kurt:.1?}");
     assert!(increasing(&raw_rms), "raw RMS {raw_rms:?}");
     assert!(increasing(&res_rms), "residual RMS {res_rms:?}");
     assert!(increasing(&res_kurt), "residual kurtosis {res_kurt:?}");
@@ -193,7 +204,7 @@ fn seed004_crack_signature_grows_with_torque_and_vanishes_unloaded() {
     // sidebands and the vibration grow. The lumped mesh is linear in the
     // approach, and the crack acts through its stiffness loss times the static
     // deflection, which is proportional to the torque: the residual RMS should
-    // be proportional to the torque (measured 9.77, 19.62, 38.93, 76.55 m/s² at
+    // be proportional to the torque (measured 9.77, 19.48, 38.72, 76.33 m/s² at
     // 10, 20, 40, 80 N·m: ±2 % of proportional), the sideband energy grows
     // about as its square. Unloaded, the nominal model has no excitation at
     // all (no static deflection, no kinematic error): exactly zero vibration,
@@ -205,6 +216,7 @@ fn seed004_crack_signature_grows_with_torque_and_vanishes_unloaded() {
         .collect();
     let res_rms: Vec<f64> = runs.iter().map(|r| rms(&residual_of(r).residual)).collect();
     let sb: Vec<f64> = runs.iter().map(|r| acc_sidebands(r, 1..=6)).collect();
+    eprintln!("residual RMS {res_rms:.2?} at {torques:?} N·m; sideband energies {sb:.3?}");
     for (i, t) in torques.iter().enumerate() {
         let per_nm = res_rms[i] / t;
         let reference = res_rms[2] / torques[2];
