@@ -98,6 +98,22 @@ fn static_te_against_geometry_module(
     range
 }
 
+/// Pinion angles at the middle of the single-pair zone (the mid-point of the
+/// angles where one pair is in contact) of `periods` successive mesh periods.
+fn single_pair_middles(ms: &MeshStiffness, periods: usize) -> impl Iterator<Item = f64> {
+    let period = ms.geometry.mesh_period_rad();
+    let mut scratch = Vec::new();
+    let single: Vec<f64> = (0..400)
+        .map(|i| period * i as f64 / 400.0)
+        .filter(|&t| {
+            ms.geometry.pairs_at(t, &mut scratch);
+            scratch.len() == 1
+        })
+        .collect();
+    let mid = 0.5 * (single[0] + single[single.len() - 1]);
+    (0..periods).map(move |m| mid + m as f64 * period)
+}
+
 fn lumped_run(rig: &Rig, settle_s: f64, duration_s: f64) -> Simulation {
     lumped_run_at(rig, settle_s, duration_s, FS)
 }
@@ -373,18 +389,7 @@ fn a_gear_eccentricity_modulates_the_mesh_at_the_gear_shaft_rate() {
     // order in the TE). Within 0.2 µm (1 % of the run-out).
     let model = conjugate_model(&rig);
     let ms = MeshStiffness::new(&rig.mesh("main").unwrap().spec, &TvmsOptions::default()).unwrap();
-    let period = std::f64::consts::TAU / 23.0;
-    let mut scratch = Vec::new();
-    // Middle of the single-pair zone: the mid-point of the angles with one pair.
-    let single: Vec<f64> = (0..400)
-        .map(|i| period * i as f64 / 400.0)
-        .filter(|&t| {
-            ms.geometry.pairs_at(t, &mut scratch);
-            scratch.len() == 1
-        })
-        .collect();
-    let mid = 0.5 * (single[0] + single[single.len() - 1]);
-    let angles = (0..84).map(|m| mid + m as f64 * period);
+    let angles = single_pair_middles(&ms, 84);
     let swing = static_te_against_geometry_module(&model, &ms, angles, 0.2e-6);
     assert!(
         (swing.1 - swing.0 - 40e-6).abs() < 2e-6,
@@ -437,17 +442,7 @@ fn an_eccentricity_at_any_phase_gives_the_static_te_of_the_tvms_kinematic_error(
         );
         let model = conjugate_model(&rig);
         let ms = MeshStiffness::new(&rig.mesh("main").unwrap().spec, &TvmsOptions::default()).unwrap();
-        let period = std::f64::consts::TAU / 23.0;
-        let mut scratch = Vec::new();
-        let single: Vec<f64> = (0..400)
-            .map(|i| period * i as f64 / 400.0)
-            .filter(|&t| {
-                ms.geometry.pairs_at(t, &mut scratch);
-                scratch.len() == 1
-            })
-            .collect();
-        let mid = 0.5 * (single[0] + single[single.len() - 1]);
-        let angles = (0..periods).map(|m| mid + m as f64 * period);
+        let angles = single_pair_middles(&ms, periods);
         let swing = static_te_against_geometry_module(&model, &ms, angles, 0.2e-6);
         // The run-out swings the TE by 2e over its revolution (within the 1 µm
         // of sampling it at the mesh periods only: 1 − cos(π/23) of 20 µm).
