@@ -13,8 +13,8 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::render;
 use crate::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
 use crate::lumped::{
-    housing_channel_prefix, lumped12_from_rig, modes, simulate_with_motion, Lumped18, Lumped6, Lumped8, LumpedModel,
-    MeshGeometryChoice, SimOptions, Simulation, HOUSING_CHANNELS,
+    housing_channel_prefix, lumped12_from_rig, modes, simulate_with_motion, train, Lumped18, Lumped6, Lumped8,
+    LumpedModel, LumpedTrain, MeshGeometryChoice, SimOptions, Simulation, HOUSING_CHANNELS,
 };
 use crate::plot::{stacked_panels, Panel, Series};
 use crate::record::{ChannelMeta, OperatingPoint, Recording};
@@ -43,6 +43,11 @@ pub enum ModelKind {
     /// parameters (the 8-DOF model's with a motor and a load on couplings),
     /// tooth contact found from the exact flanks.
     Contact,
+    /// The multi-mesh train (`lumped::train`): any number of shafts and
+    /// meshes, 3 DOF per shaft in the scene frame (x, y, θ), bearings to
+    /// ground; motor and load rotors on couplings; the scene's accelerometers
+    /// read their shaft's centre.
+    Train,
 }
 
 /// Which centre distance the lumped models' mesh follows (`--mesh-geometry`;
@@ -157,6 +162,18 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
             args,
         ),
         ModelKind::Contact => run_contact(&rig, &mesh, args),
+        ModelKind::Train => {
+            if args.rrd.is_some() {
+                bail!("--rrd: the train model logs no motion yet (its shafts have no single gear pair to place)");
+            }
+            let ctx = || format!("model train of {}", args.scene.display());
+            run_model(
+                &LumpedTrain::from_rig(&rig, &tvms).with_context(ctx)?,
+                &rig,
+                &mesh,
+                args,
+            )
+        }
         ModelKind::Lumped18 => {
             // Seed 003's slicing: 20 slices across the face unless the TVMS
             // options ask otherwise.
@@ -414,10 +431,34 @@ fn to_recording(sim: &Simulation, rig: &Rig, args: &SimulateArgs) -> Result<Reco
         unit: Some(unit.to_string()),
         ..ChannelMeta::default()
     };
+    // The train model gives every mesh's DTE and force; the pair models their one mesh's.
+    let of_mesh = |train_name: String, pair_name: &str| {
+        if sim.channel(&train_name).is_some() {
+            train_name
+        } else {
+            pair_name.to_string()
+        }
+    };
     let (mut has_dte, mut has_force) = (false, false);
     let mut consumed: Vec<String> = Vec::new();
     for p in rig.probes() {
         match &p.kind {
+            ProbeKind::Accelerometer { axes, .. }
+                if p.channels
+                    .iter()
+                    .any(|c| sim.channel(&train::train_channel(c)).is_some()) =>
+            {
+                // The train model: each channel is its shaft centre's acceleration along the axis (scene frame).
+                for (axis, channel) in axes.iter().zip(&p.channels) {
+                    let source = train::train_channel(channel);
+                    if *axis == Axis::Z || sim.channel(&source).is_none() {
+                        bail!("probe `{}`: the train model has no axial (z) motion", p.name);
+                    }
+                    let mut m = meta(&p.name, "acceleration", "m/s^2");
+                    m.axis = Some(if *axis == Axis::X { "x" } else { "y" }.into());
+                    rec.push_channel(channel.clone(), m, take(&source)?)?;
+                }
+            }
             ProbeKind::Accelerometer { link, axes, .. } => {
                 let prefix = if *link == pinion_link {
                     String::from("acc")
@@ -465,13 +506,19 @@ fn to_recording(sim: &Simulation, rig: &Rig, args: &SimulateArgs) -> Result<Reco
                     take("tacho")?,
                 )?;
             }
-            ProbeKind::Dte { .. } => {
+            ProbeKind::Dte { mesh } => {
                 has_dte = true;
-                rec.push_channel(p.channels[0].clone(), meta(&p.name, "displacement", "m"), take("dte")?)?;
+                let source = of_mesh(train::train_dte_channel(mesh), "dte");
+                rec.push_channel(
+                    p.channels[0].clone(),
+                    meta(&p.name, "displacement", "m"),
+                    take(&source)?,
+                )?;
             }
-            ProbeKind::MeshForce { .. } => {
+            ProbeKind::MeshForce { mesh } => {
                 has_force = true;
-                rec.push_channel(p.channels[0].clone(), meta(&p.name, "force", "N"), take("mesh_force")?)?;
+                let source = of_mesh(train::train_mesh_force_channel(mesh), "mesh_force");
+                rec.push_channel(p.channels[0].clone(), meta(&p.name, "force", "N"), take(&source)?)?;
             }
             ProbeKind::BearingForce { bearing } => {
                 bail!(

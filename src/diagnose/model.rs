@@ -198,6 +198,9 @@ impl ModelSpec {
                  unbalance force); diagnose with lumped6, lumped8, lumped12 or lumped18"
                     .into(),
             )),
+            ModelChoice::Train => Err(DiagnoseError::Model(
+                "the multi-mesh train cannot diagnose yet: diagnose with lumped6, lumped8, lumped12 or lumped18".into(),
+            )),
             ModelChoice::Lumped6 => {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped6::from_rig(&rig, &self.mesh, &tvms))

@@ -38,9 +38,9 @@ use crate::stiffness::{MeshStiffness, TvmsOptions};
 
 /// Relative disagreement allowed between the scene's load torque and T_p z_g/z_p
 /// (rig A's sheet rounds 146.087 to 146.09).
-const LOAD_TORQUE_TOLERANCE: f64 = 0.01;
+pub(crate) const LOAD_TORQUE_TOLERANCE: f64 = 0.01;
 
-fn invalid(rig: &Rig, what: String) -> LumpedError {
+pub(crate) fn invalid(rig: &Rig, what: String) -> LumpedError {
     LumpedError::Invalid(format!("{}: {what}", rig.source().display()))
 }
 
@@ -51,13 +51,13 @@ fn mesh_of<'a>(rig: &'a Rig, mesh_name: &str) -> Result<&'a Mesh, LumpedError> {
     })
 }
 
-fn link_of_gear<'a>(rig: &'a Rig, gear: &str) -> Result<&'a str, LumpedError> {
+pub(crate) fn link_of_gear<'a>(rig: &'a Rig, gear: &str) -> Result<&'a str, LumpedError> {
     rig.gear(gear)
         .map(|g| g.link.as_str())
         .ok_or_else(|| invalid(rig, format!("no gear `{gear}`")))
 }
 
-fn body(rig: &Rig, link: &str) -> Result<GearBody, LumpedError> {
+pub(crate) fn body(rig: &Rig, link: &str) -> Result<GearBody, LumpedError> {
     let l = rig
         .link(link)
         .ok_or_else(|| invalid(rig, format!("no link `{link}`")))?;
@@ -124,22 +124,35 @@ fn ball_bearings_of(rig: &Rig, mesh: &Mesh) -> Result<[Vec<BallBearing>; 2], Lum
     Ok([support(rig, pl)?.1, support(rig, gl)?.1])
 }
 
+/// The mesh's stiffness tables (its gears' faults included) and its damping
+/// ratio, friction and backlash: the mesh element of every lumped model.
+pub(crate) fn mesh_element(mesh: &Mesh, tvms: &TvmsOptions) -> Result<(MeshStiffness, MeshParams), LumpedError> {
+    let ms = MeshStiffness::new(&mesh.spec, tvms)?;
+    let alpha_w = ms.geometry.working_pressure_angle_rad;
+    let params = MeshParams::from_mesh_spec(&mesh.spec, alpha_w, mesh.friction_coefficient);
+    Ok((ms, params))
+}
+
+/// The drive's operating point: input speed and torque, the speed drift.
+pub(crate) fn drive_operating(rig: &Rig) -> OperatingPoint {
+    let d = rig.drive();
+    OperatingPoint {
+        pinion_speed_rad_s: d.speed_rad_per_s,
+        pinion_torque_nm: d.torque_n_m,
+        schedule: SpeedSchedule::linear(d.speed_drift_rad_per_s2),
+        ..OperatingPoint::from_rpm(0.0, 0.0)
+    }
+}
+
 /// The mesh's stiffness tables, mesh parameters and the drive's operating point.
 fn mesh_and_drive(
     rig: &Rig,
     mesh: &Mesh,
     tvms: &TvmsOptions,
 ) -> Result<(StiffnessSource, MeshParams, OperatingPoint), LumpedError> {
-    let ms = MeshStiffness::new(&mesh.spec, tvms)?;
-    let alpha_w = ms.geometry.working_pressure_angle_rad;
-    let params = MeshParams::from_mesh_spec(&mesh.spec, alpha_w, mesh.friction_coefficient);
+    let (ms, params) = mesh_element(mesh, tvms)?;
     let d = rig.drive();
-    let operating = OperatingPoint {
-        pinion_speed_rad_s: d.speed_rad_per_s,
-        pinion_torque_nm: d.torque_n_m,
-        schedule: SpeedSchedule::linear(d.speed_drift_rad_per_s2),
-        ..OperatingPoint::from_rpm(0.0, 0.0)
-    };
+    let operating = drive_operating(rig);
     let expected = d.torque_n_m * ms.geometry.ratio();
     if (d.load_torque_n_m - expected).abs() > LOAD_TORQUE_TOLERANCE * expected.abs().max(1e-9) {
         return Err(invalid(

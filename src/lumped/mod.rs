@@ -11,6 +11,8 @@
 //! lumped8 can read it at the operating centre distance instead of the
 //! nominal one ([`operating_mesh`]). Supports are linear spring-dampers, or
 //! Hertzian ball bearings ([`ball_bearing`]) whose damping stays linear.
+//! [`train`] assembles lumped6's elements over a whole train: any number of
+//! shafts and meshes in the scene frame (`--model train`).
 
 pub mod ball_bearing;
 pub mod eigen;
@@ -28,6 +30,8 @@ pub mod params;
 pub mod simulate;
 pub mod spatial;
 pub mod statics;
+pub mod train;
+mod train_from_rig;
 pub mod unbalance;
 
 pub use ball_bearing::BallBearing;
@@ -51,6 +55,7 @@ pub use simulate::{
 };
 pub use spatial::{SpatialBall, SpatialPair, SpatialParams};
 pub use statics::{static_equilibrium, StaticOptions, StaticSolution};
+pub use train::{simulate_train_channels, LumpedTrain};
 pub use unbalance::{MassUnbalance, UnbalancedBody};
 
 use nalgebra::{DMatrix, DVector};
