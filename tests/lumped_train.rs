@@ -4,6 +4,8 @@
 //! lines.
 
 mod common;
+#[path = "common/hertz.rs"]
+mod hertz;
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::Path;
@@ -22,7 +24,7 @@ const SAME_MODEL_REL: f64 = 1e-6;
 /// Static forces from the converged equilibrium (iteration to 1e-12 of the
 /// state): 1e-6 relative, as tests/lumped_rig_a.rs.
 const STATIC_FORCE_REL: f64 = 1e-6;
-/// Supports at 1e12 N/m, two in series with each mesh of ~4e8 N/m, leave a
+/// Supports at 1e12 N/m, two in series with each mesh of 2.7e8 and 4.2e8 N/m, leave a
 /// lateral compliance of order 1e-3 of the mesh's: the torsional
 /// frequencies move by a few 1e-4 (measured 3.8e-4); 0.5 % (the issue's)
 /// bounds it.
@@ -103,6 +105,53 @@ fn rig_a_train_runs_as_lumped6() {
     }
 }
 
+/// Rig A's gear centre placed at the working pressure angle (20°) from the
+/// pinion's, 107 mm away: the mesh's local frame is then the scene's, and
+/// lumped6's line-of-action frame the train's scene frame, whatever the
+/// supports' symmetry.
+const RIG_A_ALIGNED: (&str, &str) = (
+    "<origin xyz=\"0.107 0 0\"",
+    "<origin xyz=\"0.1005471104240922 0.03659615533584655 0\"",
+);
+
+#[test]
+fn rig_a_on_ball_bearings_train_matches_lumped6() {
+    // Seed 001's ball bearings, the pinion's cage turning (tests/common/hertz.rs).
+    let law = |b: &str| hertz::Law::Hertz((b == "pinion_bearing").then_some("18 mm"));
+    let aligned = [(RIG_A_ALIGNED.0, RIG_A_ALIGNED.1.to_string())];
+    let rig = hertz::with_bearings("rig_a.urdf", "rig_a_hertz_aligned", &law, &aligned);
+    let t = train(&rig);
+    let l6 = Lumped6::from_rig(&rig, "main", &TvmsOptions::default()).unwrap();
+    for g in 0..2 {
+        let (u, u6) = (t.ball_static(g).0, l6.ball_static_deflection_m(g));
+        for k in 0..2 {
+            // Source: one law under one load (F = T_p/r_bp along ŷ); SAME_MODEL_REL of the deflection.
+            assert!(
+                (u[k] - u6[k]).abs() <= SAME_MODEL_REL * u6[1].abs(),
+                "shaft {g}: {u:?} vs {u6:?}"
+            );
+        }
+    }
+    let (ft, f6) = (modes(&t).unwrap(), modes(&l6).unwrap());
+    assert_same_frequencies(
+        &ft.elastic_frequencies_hz(),
+        &f6.elastic_frequencies_hz(),
+        "rig A on ball bearings",
+    );
+    let opts = SimOptions::new(0.02, 102_400.0);
+    let (rt, r6) = (simulate(&t, &opts).unwrap(), simulate(&l6, &opts).unwrap());
+    for name in ["acc_y", "mesh_force"] {
+        let (a, b) = (rt.channel(name).unwrap(), r6.channel(name).unwrap());
+        let (diff, scale) = (
+            common::rms(a.iter().zip(b).map(|(x, y)| x - y)),
+            common::rms(b.iter().copied()),
+        );
+        println!("rig A on ball bearings, {name}: rms difference {diff:e} of {scale:e}");
+        // Source: same physics; SAME_RUN_REL of the signal's rms.
+        assert!(diff <= SAME_RUN_REL * scale, "{name}: rms difference {diff} of {scale}");
+    }
+}
+
 #[test]
 fn seed002_train_has_lumped8_frequencies() {
     // Motor and load on couplings become rotors (θ alone); seed 002's
@@ -164,7 +213,7 @@ fn two_stage_static_mesh_forces_follow_the_torque_through_the_train() {
         [f2 * y2[0], f2 * y2[1]],
     ];
     for (i, m) in mesh_on.iter().enumerate() {
-        let r = t.support_force_n(i, &s.state);
+        let r = t.support_force_n(i, 0.0, &s.state);
         for k in 0..2 {
             // Source: equilibrium of each shaft's centre; STATIC_FORCE_REL of the larger mesh force.
             assert!(
@@ -292,7 +341,7 @@ fn refusal(rig: &Rig) -> String {
 }
 
 #[test]
-fn train_refuses_friction_housings_hertzian_bearings_and_unbalanced_torques() {
+fn train_refuses_friction_housings_and_unbalanced_torques() {
     let mesh1 = "damping_ratio=\"0.07\"/>\n    <mesh name=\"stage2\"";
     let friction = mesh1.replace("/>", " friction_coefficient=\"0.05\"/>");
     let e = refusal(&common::scene_variant(
@@ -303,15 +352,6 @@ fn train_refuses_friction_housings_hertzian_bearings_and_unbalanced_torques() {
     assert!(e.contains("`stage1`") && e.contains("friction"), "{e}");
     let e = refusal(&load("seed003_nonuniform.urdf"));
     assert!(e.contains("housing") && e.contains("seed003_nonuniform.urdf"), "{e}");
-    let linear = "cx=\"800 N*s/m\" cy=\"800 N*s/m\"/>";
-    let hertz = "cx=\"800 N*s/m\" cy=\"800 N*s/m\">\n      \
-                 <hertz ball_diameter=\"4.76 mm\" n_balls=\"8\" k_contact=\"1e10 N/m^1.5\"/>\n    </bearing>";
-    let e = refusal(&common::scene_variant(
-        "spectraquest_gfd.urdf",
-        "sq_hertz",
-        &[(linear, hertz)],
-    ));
-    assert!(e.contains("`input_bearing`") && e.contains("Hertzian"), "{e}");
     let unbalanced = [("load_torque=\"20 N*m\"", "load_torque=\"15 N*m\"")];
     let e = refusal(&common::scene_variant(
         "spectraquest_gfd.urdf",

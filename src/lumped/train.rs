@@ -10,6 +10,10 @@
 //! displacements along the scene's x, y; θ its rotation counter-clockwise
 //! about the scene's +z. Bearings act in the scene's x, y (their K, C enter
 //! unrotated; several on one link add), and so do the accelerometers.
+//! Hertzian ball bearings (`ball_bearing`) act by their law, their balls'
+//! angles from the scene's x and their cages turned by the shaft's scene
+//! angle s ρ φ + θ; they are linearised (tangent stiffness) under the mean
+//! mesh forces F_m = T_in/(ρ_p r_bp) for the modes and the statics' start.
 //!
 //! Senses (derived). The input shaft turns +θ (s = +1). A mesh reverses the
 //! sense and scales the speed by z_p/z_g, a coupling keeps both: shaft i
@@ -60,14 +64,15 @@
 //! by giving the surplus (deficit) to the meshes nearest their last (next)
 //! switch. One mesh: P = p, lumped6's phase.
 //!
-//! Limits (refused with the element's name): friction on a mesh, Hertzian
-//! bearings, bearings on housings, a mesh whose pinion is driven, a gear
+//! Limits (refused with the element's name): friction on a mesh, bearings
+//! on housings, a mesh whose pinion is driven, a gear
 //! link without bearings, joints with a rotation (rpy), meshes not connected
 //! to the drive's input, the operating mesh geometry (nominal only). Bearings
 //! on a rotor (a link with no gear) are ignored: it has only its rotation.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Matrix2};
 
+use super::ball_bearing::{deflection_under, set_force_n, set_tangent_n_per_m, BallBearing};
 use super::governor::SpeedGovernor;
 use super::mesh_force::{Approach, MeshCoupling, MeshLoad};
 use super::{GearBody, LumpedError, LumpedModel, OperatingPoint, Probes, RadialSupport, TorsionalCoupling};
@@ -91,8 +96,12 @@ pub struct TrainShaft {
     pub centre_m: [f64; 2],
     /// Mass (kg) and polar inertia (kg·m², rotor inertias on the link included).
     pub body: GearBody,
-    /// Its bearings to ground summed, scene frame (none for a rotor).
+    /// Its bearings to ground summed, scene frame (none for a rotor): the
+    /// linear springs and all the dampers.
     pub support: RadialSupport,
+    /// Its Hertzian ball bearings to ground, beside `support` (balls' angles
+    /// from the scene's x; default none).
+    pub ball_bearings: Vec<BallBearing>,
     /// Sense of rotation s = ±1 about the scene's +z.
     pub sense: f64,
     /// Nominal speed over the input's, ρ = Π z_p/z_g > 0.
@@ -109,6 +118,10 @@ impl TrainShaft {
         }
     }
 }
+
+/// A shaft's ball bearings linearised: the static deflection (x, y) of its
+/// centre, m, and their tangent stiffness there, N/m.
+pub type BallStatic = ([f64; 2], Matrix2<f64>);
 
 /// A mesh of the train: lumped6's mesh element placed in the scene frame.
 #[derive(Debug, Clone)]
@@ -193,6 +206,9 @@ pub struct LumpedTrain {
     input_shaft: usize,
     load_shaft: usize,
     probes: Vec<TrainProbe>,
+    /// Each shaft's ball bearings' static deflection and tangent stiffness
+    /// under the mean mesh forces (zero without).
+    ball_static: Vec<BallStatic>,
     governor: Option<SpeedGovernor>,
     inverse_mass: Vec<f64>,
     dofs: usize,
@@ -275,10 +291,12 @@ impl LumpedTrain {
             input_shaft,
             load_shaft,
             probes,
+            ball_static: Vec::new(),
             governor: None,
             inverse_mass: Vec::new(),
             dofs,
         };
+        model.ball_static = model.linearised_ball_bearings()?;
         let mass = LumpedModel::mass_matrix(&model);
         model.inverse_mass = mass.diagonal().iter().map(|m| 1.0 / m).collect();
         model.governor = SpeedGovernor::new(&model.rigid_mode(), &mass, model.operating.speed_control_hz);
@@ -324,6 +342,64 @@ impl LumpedTrain {
         self.operating.schedule = schedule;
     }
 
+    /// The mean mesh forces' load on each shaft's bearings, N (scene frame):
+    /// F_m = T_in/(ρ_p r_bp) (the torque reaching mesh m's pinion over its
+    /// base radius, no friction), −F_m ŷ on the pinion's shaft, +F_m ŷ on the gear's.
+    pub fn static_bearing_loads_n(&self) -> Vec<[f64; 2]> {
+        let mut load = vec![[0.0; 2]; self.shafts.len()];
+        for m in &self.meshes {
+            let f = self.operating.pinion_torque_nm / (m.pinion_speed_ratio * m.coupling.pinion_base_radius_m);
+            for (shaft, sign) in [(m.pinion_shaft, -1.0), (m.gear_shaft, 1.0)] {
+                load[shaft][0] += sign * f * m.line_of_action[0];
+                load[shaft][1] += sign * f * m.line_of_action[1];
+            }
+        }
+        load
+    }
+
+    /// The ball bearings' static deflection and tangent stiffness of each
+    /// shaft under [`Self::static_bearing_loads_n`], cages at 0 (as
+    /// `Lumped6::set_ball_bearings`); refused where a shaft's support would
+    /// have no stiffness there.
+    fn linearised_ball_bearings(&self) -> Result<Vec<BallStatic>, LumpedError> {
+        let loads = self.static_bearing_loads_n();
+        let mut out = vec![([0.0; 2], Matrix2::zeros()); self.shafts.len()];
+        for ((s, load), o) in self.shafts.iter().zip(loads).zip(&mut out) {
+            let balls = &s.ball_bearings;
+            if balls.is_empty() {
+                continue;
+            }
+            let names = balls
+                .iter()
+                .map(|b| format!("`{}`", b.name))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let linear = s.support.stiffness_matrix();
+            let u = deflection_under(balls, &linear, load, 0.0).ok_or_else(|| {
+                LumpedError::Invalid(format!(
+                    "bearing(s) {names}: no static deflection under the load {load:?} N"
+                ))
+            })?;
+            let kt = set_tangent_n_per_m(balls, u, 0.0);
+            let total = linear + kt;
+            if !(total.determinant() > 0.0 && total.trace() > 0.0) {
+                return Err(LumpedError::Invalid(format!(
+                    "bearing(s) {names} of `{}`: no stiffness to linearise at under the load {load:?} N \
+                     (a Hertzian bearing needs a load; tangent stiffness {kt:?} N/m)",
+                    s.link
+                )));
+            }
+            *o = (u, kt);
+        }
+        Ok(out)
+    }
+
+    /// The ball bearings' static deflection of shaft `s` (m) and their tangent
+    /// stiffness there (N/m), where they are linearised (zero without).
+    pub fn ball_static(&self, s: usize) -> BallStatic {
+        self.ball_static[s]
+    }
+
     /// The rigid mode: θ_i = s_i ρ_i.
     fn rigid_mode(&self) -> DVector<f64> {
         let mut r = DVector::zeros(self.dofs);
@@ -342,14 +418,36 @@ impl LumpedTrain {
             .load(angle, mesh.coupling.mode_at(angle), &mesh.approach(q, &v[..self.dofs]))
     }
 
-    /// The bearings' force on shaft `s`'s centre at the state y, N (scene frame; 0 for a rotor).
-    pub fn support_force_n(&self, s: usize, y: &[f64]) -> [f64; 2] {
+    /// The bearings' force on shaft `s`'s centre at (t, y), N (scene frame; 0 for a rotor).
+    pub fn support_force_n(&self, s: usize, t: f64, y: &[f64]) -> [f64; 2] {
         let sh = &self.shafts[s];
         if !sh.lateral {
             return [0.0; 2];
         }
         let (o, n) = (sh.first_dof, self.dofs);
-        sh.support.force_n([y[o], y[o + 1]], [y[n + o], y[n + o + 1]])
+        let angle = self.shaft_angle_rad(s, t, y);
+        self.bearing_force_n(sh, angle, [y[o], y[o + 1]], [y[n + o], y[n + o + 1]])
+    }
+
+    /// Shaft `s`'s angle in the scene frame at (t, y), s ρ φ(t) + θ, rad
+    /// (which turns its ball bearings' cages).
+    #[inline]
+    pub fn shaft_angle_rad(&self, s: usize, t: f64, y: &[f64]) -> f64 {
+        let sh = &self.shafts[s];
+        sh.sense * sh.speed_ratio * self.operating.nominal_angle_rad(t) + y[sh.theta_dof()]
+    }
+
+    /// The bearings' force on a shaft's centre at displacement `u` (m) and
+    /// velocity `v` (m/s), its angle `angle_rad`: linear springs and dampers
+    /// plus the ball bearings' law, N.
+    #[inline]
+    fn bearing_force_n(&self, sh: &TrainShaft, angle_rad: f64, u: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+        let f = sh.support.force_n(u, v);
+        if sh.ball_bearings.is_empty() {
+            return f;
+        }
+        let fb = set_force_n(&sh.ball_bearings, u, angle_rad);
+        [f[0] + fb[0], f[1] + fb[1]]
     }
 
     /// Each mesh's mode and pinion angle at (t, q); with `held`, the train's
@@ -406,9 +504,11 @@ impl LumpedTrain {
         acc[self.shafts[self.input_shaft].theta_dof()] += self.operating.pinion_torque_nm;
         let load = &self.shafts[self.load_shaft];
         acc[load.theta_dof()] -= load.sense * self.load_torque_nm;
+        let phi = self.operating.nominal_angle_rad(t);
         for s in self.shafts.iter().filter(|s| s.lateral) {
             let o = s.first_dof;
-            let f = s.support.force_n([q[o], q[o + 1]], [v[o], v[o + 1]]);
+            let angle = s.sense * s.speed_ratio * phi + q[o + 2];
+            let f = self.bearing_force_n(s, angle, [q[o], q[o + 1]], [v[o], v[o + 1]]);
             acc[o] += f[0];
             acc[o + 1] += f[1];
         }
@@ -502,8 +602,8 @@ impl LumpedModel for LumpedTrain {
     fn linear_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
         let n = self.dofs;
         let (mut k, mut c) = (DMatrix::zeros(n, n), DMatrix::zeros(n, n));
-        for s in self.shafts.iter().filter(|s| s.lateral) {
-            let (ks, cs) = (s.support.stiffness_matrix(), s.support.damping_matrix());
+        for (s, (_, kt)) in self.shafts.iter().zip(&self.ball_static).filter(|(s, _)| s.lateral) {
+            let (ks, cs) = (s.support.stiffness_matrix() + kt, s.support.damping_matrix());
             for (i, j) in [(0, 0), (0, 1), (1, 0), (1, 1)] {
                 k[(s.first_dof + i, s.first_dof + j)] += ks[(i, j)];
                 c[(s.first_dof + i, s.first_dof + j)] += cs[(i, j)];

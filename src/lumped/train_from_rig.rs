@@ -8,13 +8,15 @@
 //! shafts with (x, y, θ); links reached only by couplings (motor, brake) are
 //! rotors with θ alone. Every element is taken as `from_rig` takes it for
 //! lumped6 ([`super::from_rig`]): masses and polar inertias (rotor inertias on
-//! the link included), linear bearings summed per link, the mesh element of
+//! the link included), bearings summed per link (linear parts added, Hertzian
+//! laws beside them), the mesh element of
 //! `mesh_element`, the drive's operating point of `drive_operating`.
 
 use nalgebra::Vector3;
 
+use super::ball_bearing::BallBearing;
 use super::from_rig::{
-    body, drive_operating, invalid, linear_bearing, link_of_gear, mesh_element, LOAD_TORQUE_TOLERANCE,
+    bearing_parts, body, drive_operating, invalid, link_of_gear, mesh_element, LOAD_TORQUE_TOLERANCE,
 };
 use super::mesh_force::{MeshCoupling, StiffnessSource};
 use super::simulate::{simulate, AccelerationSampling, SimOptions};
@@ -150,9 +152,11 @@ fn link_centre_m(rig: &Rig, link: &str) -> Result<[f64; 2], LumpedError> {
     Err(invalid(rig, format!("the joints above link `{link}` form a loop")))
 }
 
-/// The bearings on `link` summed into one support at its centre (scene frame).
-fn ground_support(rig: &Rig, link: &str) -> Result<RadialSupport, LumpedError> {
+/// The bearings on `link` summed into one support at its centre (scene
+/// frame): their linear parts and their Hertzian laws.
+fn ground_support(rig: &Rig, link: &str) -> Result<(RadialSupport, Vec<BallBearing>), LumpedError> {
     let mut s = RadialSupport::isotropic(0.0, 0.0);
+    let mut balls = Vec::new();
     let mut any = false;
     for b in rig.bearings_on(link) {
         if b.support != Support::Ground {
@@ -165,22 +169,15 @@ fn ground_support(rig: &Rig, link: &str) -> Result<RadialSupport, LumpedError> {
                 ),
             ));
         }
-        if matches!(b.stiffness, crate::scene::BearingStiffness::Hertz(_)) {
-            return Err(invalid(
-                rig,
-                format!(
-                    "bearing `{}` is Hertzian: the train model takes linear bearings only",
-                    b.name
-                ),
-            ));
-        }
-        s = s.plus(&linear_bearing(rig, b)?);
+        let (linear, law) = bearing_parts(rig, b)?;
+        s = s.plus(&linear);
+        balls.extend(law);
         any = true;
     }
     if !any {
         return Err(invalid(rig, format!("link `{link}` carries a gear and has no bearing")));
     }
-    Ok(s)
+    Ok((s, balls))
 }
 
 /// `v` turned by `angle` (rad) about the scene's z.
@@ -312,7 +309,7 @@ impl LumpedTrain {
         let mut next = 0;
         for r in &reached {
             let lateral = geared(&r.link)?;
-            let (centre_m, support, body) = if lateral {
+            let (centre_m, (support, ball_bearings), body) = if lateral {
                 (
                     link_centre_m(rig, &r.link)?,
                     ground_support(rig, &r.link)?,
@@ -323,7 +320,7 @@ impl LumpedTrain {
                     mass_kg: 0.0,
                     polar_inertia_kg_m2: rig.total_polar_inertia_kg_m2(&r.link),
                 };
-                ([0.0; 2], RadialSupport::isotropic(0.0, 0.0), rotor)
+                ([0.0; 2], (RadialSupport::isotropic(0.0, 0.0), Vec::new()), rotor)
             };
             shafts.push(TrainShaft {
                 link: r.link.clone(),
@@ -332,6 +329,7 @@ impl LumpedTrain {
                 centre_m,
                 body,
                 support,
+                ball_bearings,
                 sense: r.sense,
                 speed_ratio: r.ratio,
             });
