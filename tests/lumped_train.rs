@@ -11,11 +11,12 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use std::path::Path;
 
 use geartwin::lumped::{
-    modes, simulate, simulate_train_channels, static_equilibrium, Lumped6, Lumped8, LumpedModel, LumpedTrain,
-    SimOptions, StaticOptions,
+    modes, simulate, simulate_train_channels, static_equilibrium, IntegratorChoice, Lumped6, Lumped8, LumpedModel,
+    LumpedTrain, SimOptions, StaticOptions, StiffnessSource,
 };
 use geartwin::scene::{self, Rig};
 use geartwin::signal::spectrum::{amplitude_spectrum, Window};
+use geartwin::solve::Dopri5Options;
 use geartwin::stiffness::TvmsOptions;
 
 /// Same physics assembled twice: frequencies agree to the eigensolver's
@@ -256,6 +257,82 @@ fn two_stage_torsional_chain_matches_its_closed_form() {
     for (f, e) in elastic.iter().zip(closed) {
         // Source: the closed form above; TORSIONAL_CHAIN_REL.
         assert!((f - e).abs() <= TORSIONAL_CHAIN_REL * e, "{f} Hz vs closed form {e} Hz");
+    }
+}
+
+/// The default Dormand–Prince (rtol 1e-6) and RK4 at 8 steps per fast
+/// sample against Dormand–Prince at rtol 1e-9: errors of a few 1e-6 of the
+/// signal (measured ≤ 3.2e-6); 1e-4 bounds them, while a wrongly held contact
+/// state would leave errors of the order of the TVMS ripple (~10 %).
+const CONVERGED_REL: f64 = 1e-4;
+
+#[test]
+fn two_stage_run_converges_and_steps_onto_every_switch_of_both_meshes() {
+    let rig = load("spectraquest_gfd.urdf");
+    let t = train(&rig);
+    let fast = 102_400.0;
+    let run = |integrator: IntegratorChoice| {
+        simulate(
+            &t,
+            &SimOptions {
+                integrator,
+                ..SimOptions::new(0.05, fast)
+            },
+        )
+        .unwrap()
+    };
+    let dopri = |rtol: f64| {
+        IntegratorChoice::Dopri5(Dopri5Options {
+            rtol,
+            atol: rtol * 1e-6,
+            ..Dopri5Options::default()
+        })
+    };
+    let reference = run(dopri(1e-9));
+    let others = [
+        run(dopri(1e-6)),
+        run(IntegratorChoice::Rk4 {
+            max_step_s: 1.0 / fast / 8.0,
+        }),
+    ];
+    for name in [
+        "train:a1",
+        "train:a3",
+        "train:a4",
+        "train:mesh_force:stage1",
+        "train:mesh_force:stage2",
+    ] {
+        let r = reference.channel(name).unwrap();
+        let scale = common::rms(r.iter().copied());
+        for o in &others {
+            let diff = common::rms(o.channel(name).unwrap().iter().zip(r).map(|(a, b)| a - b));
+            // Source: integrator convergence; CONVERGED_REL of the signal's rms.
+            assert!(diff <= CONVERGED_REL * scale, "{name}: {diff} of {scale}");
+        }
+    }
+    // Every mesh's switches (entry, pitch point, exit per mesh period) over the
+    // 0.1 s of settling and the 0.05 s recorded (and the half sample before it):
+    // Σ_m n_m z_p,m ρ_p,m f_in T, each mesh ±1 at the ends.
+    let span = 0.1 + 0.05 + 0.5 / fast;
+    let expected: f64 = t
+        .meshes()
+        .iter()
+        .map(|m| {
+            let per_period = m.coupling.switches.as_ref().unwrap().per_period() as f64;
+            let StiffnessSource::Tvms(ms) = &m.coupling.stiffness else {
+                panic!("a scene's mesh has a TVMS")
+            };
+            let teeth = ms.geometry.pinion.teeth as f64;
+            per_period * teeth * m.pinion_speed_ratio * 30.0 * span
+        })
+        .sum();
+    for r in std::iter::once(&reference).chain(&others) {
+        let switches = r.stats.switches as f64;
+        // Source: the count above; one switch per mesh at either end.
+        assert!(
+            (switches - expected).abs() <= 2.0,
+            "{switches} switches, expected {expected}"
+        );
     }
 }
 

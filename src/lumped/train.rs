@@ -1,7 +1,7 @@
 //! The multi-mesh planar lateral–torsional train: any number of rigid shafts
 //! and meshes, each shaft with q = (x, y, θ) in the scene frame, on linear
-//! bearings to ground; motor and load rotors on torsional couplings add one
-//! θ each. It is lumped6 ([`super::lumped6`]) assembled mesh by mesh, and
+//! or Hertzian bearings to ground; motor and load rotors on torsional
+//! couplings add one θ each. It is lumped6 ([`super::lumped6`]) assembled mesh by mesh, and
 //! reduces to it for one pair (tests/lumped_train.rs).
 //!
 //! Frames and coordinates. Every shaft's centre sits at its joint chain's
@@ -60,15 +60,18 @@
 //! phase P = Σ ⌊p_m⌋ + max_m frac(p_m) passes the integer N + 1 exactly when
 //! the first mesh switches (monotone, one mode per switch; it jumps in value,
 //! which the integrators' bisection does not mind), so its mode N = Σ ⌊p_m⌋
-//! counts the switches of all meshes. A mode held past its switch is decoded
-//! by giving the surplus (deficit) to the meshes nearest their last (next)
-//! switch. One mesh: P = p, lumped6's phase.
+//! counts the switches of all meshes. A mode held while the state lies on
+//! the other side of a switch is decoded from the state's modes: a surplus
+//! goes to the mesh nearest its next switch (the integrator has stepped onto
+//! it from just before), a deficit to the mesh nearest its last one. One
+//! mesh: P = p, lumped6's phase.
 //!
 //! Limits (refused with the element's name): friction on a mesh, bearings
-//! on housings, a mesh whose pinion is driven, a gear
-//! link without bearings, joints with a rotation (rpy), meshes not connected
-//! to the drive's input, the operating mesh geometry (nominal only). Bearings
-//! on a rotor (a link with no gear) are ignored: it has only its rotation.
+//! on housings, a mesh whose pinion is driven, a gear link without bearings,
+//! joints with a rotation (rpy), meshes not connected to the drive's input,
+//! more than [`MAX_TRAIN_MESHES`] meshes. Nominal mesh geometry only, no
+//! mass unbalance. Bearings on a rotor (a link with no gear) are ignored: it
+//! has only its rotation.
 
 use nalgebra::{DMatrix, DVector, Matrix2};
 
