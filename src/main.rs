@@ -203,11 +203,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Fit a bearing's coupled support stiffness and damping to a measured FRF; write the updated scene.
+    /// Fit a bearing's coupled support stiffness and damping to a measured FRF, or a gear train's
+    /// mesh stiffness, mesh damping and sensor gains and mounts to a healthy recording; write the updated scene.
     Update {
         /// The scene file.
         scene: PathBuf,
-        /// The FRF file (CSV; docs/frf-format.md).
+        /// The FRF file (CSV; docs/frf-format.md), or a recording (.csv.gz, .wav, or .csv with its .json sidecar).
         frf: PathBuf,
         /// Bearing to update (default: the pinion's).
         #[arg(long)]
@@ -221,6 +222,12 @@ enum Command {
         /// Minimise the log-magnitude (dB) error instead of the magnitude error.
         #[arg(long)]
         log_magnitude: bool,
+        /// A recording an update from a recording is judged on (not fitted on; repeatable).
+        #[arg(long)]
+        check: Vec<PathBuf>,
+        /// More healthy recordings for the diagnosis baseline (shaft levels: mean and spread; repeatable).
+        #[arg(long)]
+        baseline: Vec<PathBuf>,
     },
     /// Find, model and fit the physics the scene's model lacks, from a recording of the rig.
     Diagnose {
@@ -244,6 +251,10 @@ enum Command {
         /// held-out gains of effects that are not there (report.json `candidates`).
         #[arg(long)]
         all_candidates: bool,
+        /// A gear train's calibration and healthy baseline, as `geartwin update SCENE RECORDING --out NAME.urdf`
+        /// writes it (NAME.calibration.json): diagnose without a tacho, in orders, against that baseline.
+        #[arg(long)]
+        calibration: Option<PathBuf>,
     },
 }
 
@@ -397,6 +408,8 @@ fn main() -> ExitCode {
             out,
             plot,
             log_magnitude,
+            check,
+            baseline,
         } => update::run(&UpdateArgs {
             scene,
             frf,
@@ -404,6 +417,8 @@ fn main() -> ExitCode {
             out,
             plot,
             log_magnitude,
+            check,
+            baseline,
         }),
         Command::Diagnose {
             scene,
@@ -413,6 +428,7 @@ fn main() -> ExitCode {
             mesh,
             no_calibration,
             all_candidates,
+            calibration,
         } => diagnose::run(&DiagnoseArgs {
             scene,
             recording,
@@ -421,6 +437,7 @@ fn main() -> ExitCode {
             mesh,
             no_calibration,
             all_candidates,
+            calibration,
         }),
     };
     match result {

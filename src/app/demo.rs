@@ -255,6 +255,7 @@ pub fn run(args: &DemoArgs) -> Result<String> {
         mesh: None,
         no_calibration: false,
         all_candidates: false,
+        calibration: None,
     };
     let stem = recording
         .file_name()

@@ -30,11 +30,28 @@ pub struct DiagnoseArgs {
     pub no_calibration: bool,
     /// Fit every catalogue effect in the first round (null distribution of the gains).
     pub all_candidates: bool,
+    /// A gear train's calibration and healthy baseline (`update SCENE RECORDING` writes it):
+    /// diagnose in the order domain without a tacho (`diagnose::train_fit`).
+    pub calibration: Option<PathBuf>,
 }
 
 /// Runs the command; returns the text to print.
 pub fn run(args: &DiagnoseArgs) -> Result<String> {
+    if let Some(cal) = &args.calibration {
+        return super::diagnose_train::run(args, cal);
+    }
     let rig = scene::load(&args.scene)?;
+    if rig.meshes().len() > 1 && args.mesh.is_none() {
+        anyhow::bail!(
+            "{} has {} meshes: a gear train diagnoses against its updated healthy model; run `geartwin update {} \
+             HEALTHY_RECORDING --out updated.urdf`, then `geartwin diagnose updated.urdf {} --calibration \
+             updated.calibration.json` (or choose one pair with --mesh)",
+            args.scene.display(),
+            rig.meshes().len(),
+            args.scene.display(),
+            args.recording.display()
+        );
+    }
     let rec = record::read(&args.recording).with_context(|| format!("cannot read {}", args.recording.display()))?;
     let opts = DiagnoseOptions {
         model: args.model,

@@ -5,9 +5,11 @@
 pub mod compare;
 pub mod demo;
 pub mod diagnose;
+pub mod diagnose_train;
 pub mod indicators;
 pub mod mesh;
 pub mod render;
 pub mod simulate;
 pub mod tvms;
 pub mod update;
+pub mod update_train;

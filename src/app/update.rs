@@ -1,6 +1,8 @@
 //! `geartwin update SCENE FRF.csv`: fits one bearing's coupled support stiffness
 //! and damping to a measured FRF (seed 000 §4) and writes the updated scene: the
 //! input text with only that `<bearing>` element edited, re-loaded to prove it valid.
+//! Given a recording instead of an FRF, it updates a gear train from its
+//! operating response ([`super::update_train`]).
 
 use std::fmt::Write as _;
 use std::ops::Range;
@@ -29,10 +31,23 @@ pub struct UpdateArgs {
     pub plot: Option<PathBuf>,
     /// Fit the log-magnitude error instead of the magnitude error.
     pub log_magnitude: bool,
+    /// Recordings to judge a recording-based update on (not fitted on).
+    pub check: Vec<PathBuf>,
+    /// More healthy recordings for the baseline's shaft levels (their mean and spread).
+    pub baseline: Vec<PathBuf>,
 }
 
 /// Runs the command; returns the text to print.
 pub fn run(args: &UpdateArgs) -> Result<String> {
+    if super::update_train::is_recording(&args.frf) {
+        return super::update_train::run(args);
+    }
+    if !args.check.is_empty() || !args.baseline.is_empty() {
+        bail!(
+            "--check and --baseline belong to an update from a recording; {} is an FRF file",
+            args.frf.display()
+        );
+    }
     let text = std::fs::read_to_string(&args.scene).with_context(|| format!("cannot read {}", args.scene.display()))?;
     let rig = scene::load_str(&text, &args.scene)?;
     let bearing_name = select_bearing(&rig, args.bearing.as_deref(), &args.scene)?;

@@ -30,9 +30,11 @@ pub mod fit;
 pub mod locate;
 pub mod model;
 pub mod objective;
+pub mod orders;
 pub mod profile;
 pub mod report;
 pub mod sync;
+pub mod train_fit;
 
 use rayon::prelude::*;
 use thiserror::Error;

@@ -125,15 +125,21 @@ fn csv(rec: &Recording, sim: &SimSignals) -> String {
             cols.push((c.name.as_str(), x));
         }
     }
+    columns_csv(rec, &cols)
+}
+
+/// CSV of `cols` at the recording's sample times: a `time_s` column, then one
+/// column per (name, samples), missing samples as 0.
+pub fn columns_csv(rec: &Recording, cols: &[(&str, &[f64])]) -> String {
     let mut s = String::from("time_s");
-    for (n, _) in &cols {
+    for (n, _) in cols {
         s.push(',');
         s.push_str(n);
     }
     s.push('\n');
     for k in 0..rec.len() {
         let _ = write!(s, "{:e}", rec.time_s(k));
-        for (_, x) in &cols {
+        for (_, x) in cols {
             let _ = write!(s, ",{:e}", x.get(k).copied().unwrap_or(0.0));
         }
         s.push('\n');
