@@ -137,13 +137,13 @@ fn diagnose_names_the_shaft_of_a_broken_tooth_and_nothing_on_a_control() {
     let healthy = rig();
     let (_, cal) = updated(&healthy);
     // Control: another healthy recording. No shaft located, no finding.
-    let control = train_fit::diagnose(&healthy, &recording(&healthy, 0.1, 3), &cal, &quiet).unwrap();
+    let control = train_fit::diagnose(&healthy, &recording(&healthy, 0.1, 3), &cal, false, &quiet).unwrap();
     assert!(control.findings.is_empty(), "control: {:#?}", control.findings);
     // A tooth of the output gear (64 teeth, module 1.5 mm) broken 0.75 mm
     // from the tip: the output shaft's lines rise.
     let mut broken = healthy.clone();
     geartwin::diagnose::train_fit::break_tooth(&mut broken, "gear_64", 0.75e-3);
-    let d = train_fit::diagnose(&healthy, &recording(&broken, 0.1, 4), &cal, &quiet).unwrap();
+    let d = train_fit::diagnose(&healthy, &recording(&broken, 0.1, 4), &cal, false, &quiet).unwrap();
     assert_eq!(
         d.located.first().map(|e| e.shaft.as_str()),
         Some("output_shaft"),
@@ -154,7 +154,7 @@ fn diagnose_names_the_shaft_of_a_broken_tooth_and_nothing_on_a_control() {
     assert_eq!(f.shaft, "output_shaft");
     assert_eq!(f.gear, "gear_64");
     assert!(*confidence > 0.5, "{confidence}");
-    // The fitted height on the breakage grid (0.25, 0.5, 1, 1.5, 2.25
+    // The fitted height on the breakage grid (0.05, 0.1, 0.25, 0.5, 1, 1.5, 2.25
     // modules): the true half module.
     assert!((f.height_lost_m - 0.75e-3).abs() < 1e-9, "{}", f.height_lost_m);
 }

@@ -35,7 +35,7 @@ pub fn run(args: &DiagnoseArgs, calibration: &Path) -> Result<String> {
     let cal = read_calibration(calibration)?;
     let started = std::time::Instant::now();
     let progress = |m: &str| eprintln!("diagnose: {m}");
-    let d = train_fit::diagnose(&rig, &rec, &cal, &progress).with_context(|| {
+    let d = train_fit::diagnose(&rig, &rec, &cal, args.all_candidates, &progress).with_context(|| {
         format!(
             "diagnosing {} against {} and {}",
             args.recording.display(),
@@ -125,6 +125,7 @@ fn report_json(d: &TrainDiagnosis, cal: &TrainCalibration) -> Value {
                 "mesh_lines_db_rms": d.mesh_fit_db},
         "shaft_levels": d.excess,
         "candidates": d.candidates,
+        "sensitivity": d.sensitivity,
         "speed": {"input_hz": hz, "tracked_on": d.track.channel, "sample_rate_if_nominal_speed_hz": d.track.rate_if_nominal_hz},
         "note": "no tacho: teeth are not numbered (the tracked angle's origin is not a mark on the shaft)",
     })

@@ -193,9 +193,13 @@ pub enum LineKind {
     /// every one is also on a shaft's harmonic grid: the two-stage rig's are
     /// multiples of 6.4 = 16 × 0.4 orders).
     Combination,
-    /// A harmonic of shaft i, or a sideband of shaft i about a mesh harmonic,
-    /// and nothing else.
+    /// A harmonic of shaft i (up to [`SHAFT_HARMONICS_UP_TO_ORDER`]) and
+    /// nothing else: unbalance, misalignment, run-out.
     Shaft(usize),
+    /// A sideband of shaft i about a mesh harmonic of a mesh it takes part
+    /// in, and nothing else (a harmonic of it at the same time allowed): the
+    /// modulation a tooth of that shaft puts on the mesh once a turn.
+    Sideband(usize),
     /// Claimed by two shafts, or by a shaft and a mesh.
     Shared,
     /// On no line of the train: noise and non-synchronous content only.
@@ -213,6 +217,7 @@ pub fn line_kinds(layout: &TrainLayout, max_order: f64) -> Vec<LineKind> {
     // 0: none, 1: combination, 2: harmonic (a harmonic wins).
     let mut mesh = vec![0u8; nbins];
     let mut shaft: Vec<Vec<usize>> = vec![Vec::new(); nbins];
+    let mut sideband = vec![false; nbins];
     let mark_mesh = |o: f64, what: u8, mesh: &mut Vec<u8>| {
         if let Some(b) = layout.bin_of(o).filter(|b| *b < nbins && *b > 0) {
             mesh[b] = mesh[b].max(what);
@@ -232,16 +237,17 @@ pub fn line_kinds(layout: &TrainLayout, max_order: f64) -> Vec<LineKind> {
         }
     }
     for (s, sh) in layout.shafts.iter().enumerate() {
-        let mut claim = |o: f64| {
+        let mut claim = |o: f64, is_sideband: bool| {
             if let Some(b) = layout.bin_of(o).filter(|b| *b < nbins && *b > 0) {
                 if !shaft[b].contains(&s) {
                     shaft[b].push(s);
                 }
+                sideband[b] |= is_sideband;
             }
         };
         let mut k = 1;
         while k as f64 * sh.order <= SHAFT_HARMONICS_UP_TO_ORDER + 1e-9 {
-            claim(k as f64 * sh.order);
+            claim(k as f64 * sh.order, false);
             k += 1;
         }
         for (i, m) in layout.meshes.iter().enumerate() {
@@ -251,7 +257,7 @@ pub fn line_kinds(layout: &TrainLayout, max_order: f64) -> Vec<LineKind> {
             for h in 1..=hmax[i] {
                 for n in 1..=SIDEBANDS {
                     for sign in [-1.0, 1.0] {
-                        claim(h as f64 * m.order + sign * n as f64 * sh.order);
+                        claim(h as f64 * m.order + sign * n as f64 * sh.order, true);
                     }
                 }
             }
@@ -262,6 +268,7 @@ pub fn line_kinds(layout: &TrainLayout, max_order: f64) -> Vec<LineKind> {
             (_, _) if b == 0 => LineKind::Shared,
             (2, []) => LineKind::Mesh,
             (1, []) => LineKind::Combination,
+            (0, [s]) if sideband[b] => LineKind::Sideband(*s),
             (0, [s]) => LineKind::Shaft(*s),
             (0, []) if is_on_any_shaft_grid(layout, b) => LineKind::Shared,
             (0, []) => LineKind::Free,
@@ -571,9 +578,11 @@ mod tests {
         assert_eq!(k[320], LineKind::Mesh);
         assert_eq!(k[128], LineKind::Combination);
         assert_eq!(k[192], LineKind::Mesh);
-        assert_eq!(k[310], LineKind::Shaft(0));
-        assert_eq!(k[316], LineKind::Shaft(1));
-        assert_eq!(k[195], LineKind::Shaft(2));
+        assert_eq!(k[310], LineKind::Sideband(0));
+        assert_eq!(k[316], LineKind::Sideband(1));
+        assert_eq!(k[195], LineKind::Sideband(2));
+        // 0.3 is the output shaft's first harmonic.
+        assert_eq!(k[3], LineKind::Shaft(2));
         // 1.2 is a harmonic of both the intermediate (3·0.4) and the output (4·0.3).
         assert_eq!(k[12], LineKind::Shared);
         // 0.1 is on no shaft's or mesh's grid.

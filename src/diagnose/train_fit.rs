@@ -20,16 +20,21 @@
 //! harmonics are compared: they are what a healthy, error-free model holds.
 //! Their combinations (32 − 19.2 = 12.8 …) are weak in the model and sit on
 //! the intermediate shaft's harmonic grid, where a real gearbox's own shaft
-//! content outgrows them by 20–40 dB (measured on the SpectraQuest records). The recording's shaft-order content (from the
-//! real gears' run-out, pitch errors…) is kept as the **baseline**: per
-//! channel and shaft, the synchronous power of that shaft's own lines
-//! relative to the mesh lines, 10 log₁₀(S_cs / M_c) in dB.
+//! content outgrows them by 20–40 dB (measured on the SpectraQuest records).
+//! The recording's shaft-order content (the real gears' run-out, pitch
+//! errors…) is kept as the **baseline**: per channel and shaft, the
+//! synchronous power S of the sidebands that shaft alone puts about the mesh
+//! harmonics (±1…3 turns of it), relative to the mesh harmonics' M,
+//! 10 log₁₀(S_cs / M_c) in dB; with several healthy recordings, their mean and
+//! spread.
 //!
-//! **Diagnosis** ([`locate_against_baseline`]): a localised tooth fault on a
-//! shaft raises that shaft's own lines (its harmonics and the sidebands it
-//! puts about the mesh harmonics: McFadden & Smith 1985) relative to the mesh
-//! lines; the excess over the baseline, and its significance from the noise
-//! of the block means, locate the shaft.
+//! **Diagnosis** ([`locate_against_baseline`]): a localised tooth fault
+//! modulates the mesh once a turn of its shaft and raises that shaft's
+//! sidebands relative to the mesh harmonics (McFadden & Smith 1985); the
+//! excess over the baseline, against a tolerance (3 dB or twice the
+//! baseline's spread) and the noise of the block means, locates the shaft.
+//! The shaft's low harmonics are left out: unbalance and misalignment, which
+//! change with mounting and load, dominate them.
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -536,7 +541,7 @@ pub fn merged_baseline(levels: &[Vec<BaselineLevel>]) -> Vec<BaselineLevel> {
         .collect()
 }
 
-/// Shaft `s`'s own synchronous power S relative to the mesh lines' M, in dB,
+/// Shaft `s`'s sidebands' synchronous power S relative to the mesh harmonics' M, in dB,
 /// and the standard deviation of S from the noise of the block means
 /// (var(|X̄|² − σ²) ≈ 2|X̄|²σ² + σ⁴ per bin, bins independent), relative to M.
 fn shaft_level(layout: &TrainLayout, rec: &OrderPicture, c: usize, s: usize, blocks: Blocks) -> (f64, f64) {
@@ -548,7 +553,7 @@ fn shaft_level(layout: &TrainLayout, rec: &OrderPicture, c: usize, s: usize, blo
     for k in 0..p.len() {
         match kinds[k] {
             LineKind::Mesh => mesh += p[k],
-            LineKind::Shaft(i) if i == s => {
+            LineKind::Sideband(i) if i == s => {
                 sync += p[k] - n[k];
                 var += 2.0 * p[k] * n[k] + n[k] * n[k];
             }
@@ -575,7 +580,8 @@ pub struct ShaftExcess {
     /// The excess it must reach to be located: the larger of
     /// [`LOCATE_EXCESS_DB`] and twice the baseline's spread, dB.
     pub tolerance_db: f64,
-    /// (S − S_baseline) / std(S): the excess in noise standard deviations.
+    /// (S − S_baseline) / σ: the excess in standard deviations of the block
+    /// means' noise and the baseline's spread together.
     pub z: f64,
 }
 
@@ -602,7 +608,12 @@ pub fn locate_against_baseline(
                 baseline_db: b.level_db,
                 excess_db: level - b.level_db,
                 tolerance_db: LOCATE_EXCESS_DB.max(2.0 * b.spread_db),
-                z: (ratio - base) / sd.max(1e-300),
+                // The noise of the block means and the baseline's own spread
+                // (a level known to ±s dB is a ratio known to ±s ln10/10 of itself).
+                z: (ratio - base)
+                    / (sd * sd + (base * b.spread_db * std::f64::consts::LN_10 / 10.0).powi(2))
+                        .sqrt()
+                        .max(1e-300),
             });
         }
     }
@@ -803,7 +814,7 @@ pub const LOCATE_EXCESS_DB: f64 = 3.0;
 /// And its significance, in noise standard deviations of the block means.
 pub const LOCATE_Z: f64 = 5.0;
 /// Broken-tooth heights tried, in modules from the tip (2.25 m: the whole tooth of an ISO 53 rack).
-pub const BREAKAGE_MODULES: [f64; 5] = [0.25, 0.5, 1.0, 1.5, 2.25];
+pub const BREAKAGE_MODULES: [f64; 7] = [0.05, 0.1, 0.25, 0.5, 1.0, 1.5, 2.25];
 
 /// One fitted tooth-breakage candidate.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -827,6 +838,23 @@ impl BreakageCandidate {
     }
 }
 
+/// What one broken-tooth model would show against the baseline.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sensitivity {
+    /// Gear.
+    pub gear: String,
+    /// Its shaft.
+    pub shaft: String,
+    /// Height lost, m.
+    pub height_lost_m: f64,
+    /// The channel where its shaft's sidebands rise most.
+    pub channel: String,
+    /// By how much over the baseline, dB.
+    pub excess_db: f64,
+    /// The tolerance there, dB.
+    pub tolerance_db: f64,
+}
+
 /// A train diagnosis.
 #[derive(Debug, Clone)]
 pub struct TrainDiagnosis {
@@ -840,6 +868,11 @@ pub struct TrainDiagnosis {
     pub located: Vec<ShaftExcess>,
     /// Every candidate fitted.
     pub candidates: Vec<BreakageCandidate>,
+    /// Every broken-tooth model run: what it would raise its shaft's
+    /// sidebands by over this recording's baseline in the channel where they
+    /// rise most, against that channel's tolerance (the sensitivity of the
+    /// diagnosis to a breakage of each size on each gear).
+    pub sensitivity: Vec<Sensitivity>,
     /// Kept candidates (held-out gain ≥ [`super::KEEP_GAIN`]), best first, with their confidence.
     pub findings: Vec<(BreakageCandidate, f64)>,
     /// Mesh-line fit of the updated model on this recording, dB RMS.
@@ -931,14 +964,15 @@ fn calibrated_run(
 }
 
 /// Diagnoses `rec` against the updated train model `rig` (the scene `update`
-/// wrote) and its calibration: locate the shafts whose own lines stand above
+/// wrote) and its calibration: locate the shafts whose sidebands stand above
 /// the healthy baseline, fit a broken tooth on each gear of a located shaft
-/// (half A), keep it if the held-out half B's χ² falls by at least
-/// [`super::KEEP_GAIN`].
+/// (every gear with `all_candidates`) on half A, keep it if the held-out half
+/// B's χ² falls by at least [`super::KEEP_GAIN`].
 pub fn diagnose(
     rig: &Rig,
     rec: &Recording,
     cal: &TrainCalibration,
+    all_candidates: bool,
     progress: super::Progress<'_>,
 ) -> Result<TrainDiagnosis, DiagnoseError> {
     let layout = TrainLayout::from_rig(rig)?;
@@ -967,7 +1001,7 @@ pub fn diagnose(
     let healthy_levels = model_levels(&layout, &healthy, cal);
     let mut jobs = Vec::new();
     for sh in &layout.shafts {
-        if !located.iter().any(|e| e.shaft == sh.link) {
+        if !all_candidates && !located.iter().any(|e| e.shaft == sh.link) {
             continue;
         }
         for (gear, _) in &sh.gears {
@@ -1010,8 +1044,26 @@ pub fn diagnose(
     let chi = |d: &[(String, String, f64)], b: Blocks| level_chi2(&layout, &pic, cal, d, b);
     let (a0, b0) = (chi(&[], Blocks::A), chi(&[], Blocks::B));
     let mut candidates: Vec<(BreakageCandidate, ShaftValues)> = Vec::new();
+    let mut sensitivity = Vec::new();
     for d in deltas {
         let (shaft, gear, h, delta) = d?;
+        let predicted = shifted(&cal.baseline, &delta);
+        if let Some((b, p)) = cal
+            .baseline
+            .iter()
+            .zip(&predicted)
+            .filter(|(b, _)| b.shaft == shaft)
+            .max_by(|x, y| (x.1.level_db - x.0.level_db).total_cmp(&(y.1.level_db - y.0.level_db)))
+        {
+            sensitivity.push(Sensitivity {
+                gear: gear.clone(),
+                shaft: shaft.clone(),
+                height_lost_m: h,
+                channel: b.channel.clone(),
+                excess_db: p.level_db - b.level_db,
+                tolerance_db: LOCATE_EXCESS_DB.max(2.0 * b.spread_db),
+            });
+        }
         let a1 = chi(&delta, Blocks::A);
         let better = candidates
             .iter()
@@ -1062,6 +1114,7 @@ pub fn diagnose(
         excess,
         located,
         candidates: candidates.into_iter().map(|(c, _)| c).collect(),
+        sensitivity,
         findings,
         mesh_fit_db,
         signals: [before_sig, after_sig],
