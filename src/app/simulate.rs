@@ -215,6 +215,26 @@ fn run_model<M: LumpedModel>(model: &M, rig: &Rig, mesh: &str, args: &SimulateAr
             let kind = if *f == 0.0 { " (rigid-body rotation)" } else { "" };
             let _ = writeln!(out, "  mode {:>2}  {:>10.2} Hz  dominated by {dof}{kind}", i + 1, f);
         }
+        let damped = crate::lumped::eigen::damped_modes(model)?;
+        let _ = writeln!(
+            out,
+            "damped modes (full stiffness, circulatory terms included, and damping):"
+        );
+        for (i, d) in damped.iter().enumerate() {
+            let growing = if d.damping_ratio < 0.0 {
+                "  UNSTABLE (grows)"
+            } else {
+                ""
+            };
+            let _ = writeln!(
+                out,
+                "  mode {:>2}  {:>10.2} Hz natural, {:>10.2} Hz damped, damping ratio {:>8.4}{growing}",
+                i + 1,
+                d.natural_hz,
+                d.damped_hz,
+                d.damping_ratio
+            );
+        }
     }
     // The model runs at OVERSAMPLE × the output rate and is decimated through an
     // anti-aliasing low-pass, as a DAQ's filter would: sampled directly, mesh
