@@ -11,7 +11,9 @@ use anyhow::{bail, Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::render;
-use crate::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
+use crate::contact::{
+    simulate_contact, simulate_contact_train, ContactModel, ContactOptions, ContactRunOptions, ContactTrain,
+};
 use crate::lumped::{
     housing_channel_prefix, lumped12_from_rig, modes, simulate_with_motion, train, Lumped18, Lumped6, Lumped8,
     LumpedModel, LumpedTrain, MeshGeometryChoice, SimOptions, Simulation, HOUSING_CHANNELS,
@@ -161,6 +163,8 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
             &mesh,
             args,
         ),
+        // A train of several meshes: the train's contact model; one mesh: the pair's.
+        ModelKind::Contact if rig.meshes().len() > 1 => run_contact_train(&rig, args),
         ModelKind::Contact => run_contact(&rig, &mesh, args),
         ModelKind::Train => {
             if args.rrd.is_some() {
@@ -352,6 +356,70 @@ fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
     if let Some(path) = &args.rrd {
         write_rrd(rig, &run.motion, &rec, path, args, &mut out)?;
     }
+    Ok(out)
+}
+
+/// `--model contact` on a scene of several meshes: the train's contact model
+/// (`contact::train`), its channels as `--model train` writes them.
+fn run_contact_train(rig: &Rig, args: &SimulateArgs) -> Result<String> {
+    if args.rrd.is_some() {
+        bail!(
+            "--rrd: the contact model of a train ({}) logs no motion yet",
+            args.scene.display()
+        );
+    }
+    if args.mesh.is_some() {
+        bail!(
+            "--mesh: the contact model of a train ({}) runs every mesh",
+            args.scene.display()
+        );
+    }
+    let options = ContactOptions {
+        corner_contact: args.corner_contact,
+        ..ContactOptions::default()
+    };
+    let model = ContactTrain::from_rig(rig, options)
+        .with_context(|| format!("contact model of the train in {}", args.scene.display()))?;
+    let mut out = String::new();
+    if args.modes {
+        let _ = writeln!(
+            out,
+            "(--modes: the contact model of a train shares the lumped train's linearisation; see --model train --modes)"
+        );
+    }
+    let opts = ContactRunOptions {
+        settle_s: args.settle_s,
+        motion_rate_hz: 0.0,
+        ..ContactRunOptions::new(args.duration_s, args.sample_rate_hz * OVERSAMPLE as f64)
+    };
+    let bar = progress_bar(&format!(
+        "contact model: {:.3} s of the train `{}` after {:.3} s of settling",
+        args.duration_s,
+        rig.name(),
+        args.settle_s
+    ));
+    let run =
+        simulate_contact_train(&model, &opts, &mut |f| bar.set_position((f * 1000.0) as u64)).with_context(|| {
+            format!(
+                "simulating the train of {} with the contact model",
+                args.scene.display()
+            )
+        })?;
+    bar.finish_and_clear();
+    let st = &run.stats;
+    report(&run.simulation, rig, args, st.wall_s, &mut out)?;
+    let _ = writeln!(
+        out,
+        "contact model of the train: {} steps of {:.3} µs, {:.2} µs/step ({:.2} in the contact law, {:.2} in rapier); \
+         {:.2} tooth pairs tested and {:.2} loaded per step",
+        st.steps,
+        st.time_step_s * 1e6,
+        st.wall_s / st.steps.max(1) as f64 * 1e6,
+        st.forces_s / st.steps.max(1) as f64 * 1e6,
+        st.rapier_s / st.steps.max(1) as f64 * 1e6,
+        st.candidates_per_step,
+        st.contacts_per_step
+    );
     Ok(out)
 }
 

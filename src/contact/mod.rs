@@ -10,7 +10,9 @@
 //! - [`world`]: the rapier world — bodies, per-tooth convex pieces, and the
 //!   [`world::ToothContactHook`] that keeps rapier's rigid response out of the
 //!   gear-pair contacts;
-//! - [`simulate`]: the time loop, sampled like a recording.
+//! - [`simulate`]: the time loop, sampled like a recording;
+//! - [`train`]: the model of a multi-mesh train (one body per shaft, every
+//!   mesh's contact from its flanks, parameters of `lumped::train`).
 //!
 //! Geometric resolution: the forces use the closed-form flanks, so the overlap
 //! is resolved to f64 rounding (~1e-17 m; ~1e-12 m from the cumulative angle
@@ -45,6 +47,7 @@
 pub mod flank;
 pub mod model;
 pub mod simulate;
+pub mod train;
 pub mod world;
 
 pub use flank::{ContactKind, FlankContact, FlankSide, MeshFlanks, Pose2};
@@ -53,6 +56,7 @@ pub use model::{
     PairState, MAX_HOUSINGS,
 };
 pub use simulate::{simulate_contact, ContactRun, ContactRunOptions, ContactStats};
+pub use train::{simulate_contact_train, simulate_contact_train_channels, ContactTrain, ContactTrainRun, TrainState};
 
 use thiserror::Error;
 

@@ -110,6 +110,68 @@ pub struct ContactRun {
     pub stats: ContactStats,
 }
 
+/// The steps of a run: Δt = T_s / n with n the smallest integer that keeps Δt
+/// at or below the time step bound, settling samples before t = 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepGrid {
+    /// Steps per probe sample n.
+    pub per_sample: usize,
+    /// The time step Δt, s.
+    pub dt: f64,
+    /// Samples' worth of settling before t = 0.
+    pub settle_samples: usize,
+    /// Recorded samples.
+    pub samples: usize,
+    /// Steps of the whole run.
+    pub total_steps: usize,
+    /// Start time, s (≤ 0).
+    pub t0: f64,
+}
+
+impl StepGrid {
+    /// The grid of `opts` under the time step `time_step_s` (None: the
+    /// physics' bound `physics_time_step_s`); refused for non-positive
+    /// durations, rates and steps.
+    pub(crate) fn new(
+        opts: &ContactRunOptions,
+        time_step_s: Option<f64>,
+        physics_time_step_s: impl FnOnce() -> Result<f64, ContactError>,
+    ) -> Result<Self, ContactError> {
+        let fs = opts.sample_rate_hz;
+        if !(fs.is_finite() && fs > 0.0 && opts.duration_s.is_finite() && opts.duration_s > 0.0) {
+            return Err(ContactError::Invalid(format!(
+                "duration {} s and sample rate {fs} Hz must be positive",
+                opts.duration_s
+            )));
+        }
+        if !(opts.settle_s.is_finite() && opts.settle_s >= 0.0) {
+            return Err(ContactError::Invalid(format!(
+                "settling time must be non-negative, got {}",
+                opts.settle_s
+            )));
+        }
+        let dt_max = match time_step_s {
+            Some(dt) if dt.is_finite() && dt > 0.0 => dt,
+            Some(dt) => return Err(ContactError::Invalid(format!("time step must be positive, got {dt}"))),
+            None => physics_time_step_s()?,
+        };
+        let per_sample = ((1.0 / fs) / dt_max).ceil().max(1.0) as usize;
+        let dt = 1.0 / fs / per_sample as f64;
+        let settle_samples = (opts.settle_s * fs).round() as usize;
+        let samples = (opts.duration_s * fs).round() as usize;
+        let total_steps = (settle_samples + samples) * per_sample;
+        let t0 = -(settle_samples as f64) / fs;
+        Ok(StepGrid {
+            per_sample,
+            dt,
+            settle_samples,
+            samples,
+            total_steps,
+            t0,
+        })
+    }
+}
+
 /// Runs the contact model; `progress` receives the fraction done now and then.
 pub fn simulate_contact(
     model: &ContactModel,
@@ -117,29 +179,15 @@ pub fn simulate_contact(
     progress: &mut dyn FnMut(f64),
 ) -> Result<ContactRun, ContactError> {
     let fs = opts.sample_rate_hz;
-    if !(fs.is_finite() && fs > 0.0 && opts.duration_s.is_finite() && opts.duration_s > 0.0) {
-        return Err(ContactError::Invalid(format!(
-            "duration {} s and sample rate {fs} Hz must be positive",
-            opts.duration_s
-        )));
-    }
-    if !(opts.settle_s.is_finite() && opts.settle_s >= 0.0) {
-        return Err(ContactError::Invalid(format!(
-            "settling time must be non-negative, got {}",
-            opts.settle_s
-        )));
-    }
-    let dt_max = match model.options.time_step_s {
-        Some(dt) if dt.is_finite() && dt > 0.0 => dt,
-        Some(dt) => return Err(ContactError::Invalid(format!("time step must be positive, got {dt}"))),
-        None => model.physics_time_step_s()?,
-    };
-    let per_sample = ((1.0 / fs) / dt_max).ceil().max(1.0) as usize;
-    let dt = 1.0 / fs / per_sample as f64;
-    let settle_samples = (opts.settle_s * fs).round() as usize;
-    let samples = (opts.duration_s * fs).round() as usize;
-    let total_steps = (settle_samples + samples) * per_sample;
-    let t0 = -(settle_samples as f64) / fs;
+    let grid = StepGrid::new(opts, model.options.time_step_s, || model.physics_time_step_s())?;
+    let StepGrid {
+        per_sample,
+        dt,
+        settle_samples,
+        samples,
+        total_steps,
+        t0,
+    } = grid;
 
     let eq = match &model.drive_train {
         Some(train) => static_equilibrium(&train.lumped, &StaticOptions::default())?,
@@ -183,7 +231,6 @@ pub fn simulate_contact(
     // Per sample: Σ w a_x, Σ w a_y, Σ w (the window's covered steps).
     let mut mean_acc = vec![[0.0f64; 3]; samples];
     let first_recorded = settle_samples * per_sample;
-    let half_window = per_sample as f64 / 2.0;
     let mut state = start;
     for step in 0..total_steps {
         let t = t0 + step as f64 * dt;
@@ -213,21 +260,11 @@ pub fn simulate_contact(
             // This step's interval [i, i + 1) in steps from the first sample.
             let i = step as f64 - first_recorded as f64;
             let a = [forces.pinion[0] / pin[0], forces.pinion[1] / pin[0]];
-            let (lo, hi) = (
-                ((i + half_window) / per_sample as f64).floor(),
-                ((i + 1.0 + half_window) / per_sample as f64).floor(),
-            );
-            let boundary = hi * per_sample as f64 - half_window;
-            for (k, w) in [
-                (lo, (boundary.min(i + 1.0) - i).max(0.0)),
-                (hi, (i + 1.0 - boundary).min(1.0)),
-            ] {
-                if w > 0.0 && k >= 0.0 && (k as usize) < samples {
-                    let m = &mut mean_acc[k as usize];
-                    m[0] += w * a[0];
-                    m[1] += w * a[1];
-                    m[2] += w;
-                }
+            for (k, w) in window_shares(i, per_sample, samples) {
+                let m = &mut mean_acc[k];
+                m[0] += w * a[0];
+                m[1] += w * a[1];
+                m[2] += w;
             }
         }
         if step >= first_recorded && (step - first_recorded) % per_sample == 0 {
@@ -297,6 +334,23 @@ pub fn simulate_contact(
         motion,
         stats,
     })
+}
+
+/// The sample windows that step interval [i, i + 1) (in steps from the first
+/// sample) overlaps, with the fraction of the step in each: window k covers
+/// [k n − n/2, k n + n/2) for n = `per_sample`, k < `samples` (one or two
+/// windows; a step straddles two when n is odd).
+pub(crate) fn window_shares(i: f64, per_sample: usize, samples: usize) -> impl Iterator<Item = (usize, f64)> {
+    let (n, half_window) = (per_sample as f64, per_sample as f64 / 2.0);
+    let (lo, hi) = (((i + half_window) / n).floor(), ((i + 1.0 + half_window) / n).floor());
+    let boundary = hi * n - half_window;
+    [
+        (lo, (boundary.min(i + 1.0) - i).max(0.0)),
+        (hi, (i + 1.0 - boundary).min(1.0)),
+    ]
+    .into_iter()
+    .filter(move |&(k, w)| w > 0.0 && k >= 0.0 && (k as usize) < samples)
+    .map(|(k, w)| (k as usize, w))
 }
 
 fn state_is_finite(s: &PairState) -> bool {

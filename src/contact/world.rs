@@ -67,17 +67,7 @@ impl PhysicsHooks for ToothContactHook {
 
 /// The rapier sets of one contact model.
 pub struct ContactWorld {
-    pipeline: PhysicsPipeline,
-    params: IntegrationParameters,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
+    sets: RapierSets,
     /// The hook.
     pub hook: ToothContactHook,
     handles: (RigidBodyHandle, RigidBodyHandle),
@@ -97,15 +87,7 @@ pub struct ContactWorld {
 impl ContactWorld {
     /// Builds the world at state `s` with time step `dt_s`.
     pub fn new(model: &ContactModel, s: &PairState, dt_s: f64) -> Result<Self, ContactError> {
-        let mut params = IntegrationParameters {
-            dt: dt_s,
-            num_solver_iterations: 1,
-            length_unit: 1.0,
-            normalized_prediction_distance: PREDICTION_DISTANCE_M,
-            normalized_max_linear_velocity: f64::MAX,
-            ..IntegrationParameters::default()
-        };
-        params.max_ccd_substeps = 0;
+        let params = integration_parameters(dt_s);
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let (pin, gear) = model.bodies();
@@ -117,15 +99,7 @@ impl ContactWorld {
             (pin, &model.flanks.pinion, &geo.pinion, model.eccentric_offset_m(true)),
             (gear, &model.flanks.gear, &geo.gear, model.eccentric_offset_m(false)),
         ] {
-            let inertia = Vector::new(body[1], body[1], body[1]);
-            let rb = RigidBodyBuilder::dynamic()
-                .locked_axes(
-                    LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
-                )
-                .additional_mass_properties(MassProperties::new(Vector::ZERO, body[0], inertia))
-                .can_sleep(false)
-                .build();
-            let h = bodies.insert(rb);
+            let h = bodies.insert(planar_body(body[0], body[1], [0.0; 3]));
             let mut pieces = Vec::with_capacity(side.teeth as usize);
             for tooth in 0..side.teeth {
                 let c = side.tooth_centre_rad(tooth);
@@ -192,17 +166,7 @@ impl ContactWorld {
             calls: AtomicUsize::new(0),
         };
         let mut world = ContactWorld {
-            pipeline: PhysicsPipeline::new(),
-            params,
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies,
-            colliders,
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
+            sets: RapierSets::new(params, bodies, colliders),
             hook,
             handles: (handles[0], handles[1]),
             angles: (s.pinion[2], s.gear[2]),
@@ -214,10 +178,10 @@ impl ContactWorld {
         };
         world.set_state(s);
         // A step of zero length runs the collision detection only: the first candidates.
-        let dt = world.params.dt;
-        world.params.dt = 0.0;
+        let dt = world.sets.params.dt;
+        world.sets.params.dt = 0.0;
         world.step(&[0.0; 3], &[0.0; 3], &[0.0; 2]);
-        world.params.dt = dt;
+        world.sets.params.dt = dt;
         Ok(world)
     }
 
@@ -239,7 +203,7 @@ impl ContactWorld {
         ] {
             let p = self.to_world([pos[0], pos[1]]);
             let v = self.to_world([rate[0], rate[1]]);
-            let body = &mut self.bodies[h];
+            let body = &mut self.sets.bodies[h];
             let pose = Pose::from_parts(
                 Vector::new(self.origin[0] + p[0], self.origin[1] + p[1], self.origin[2]),
                 Rotation::from_rotation_z(pos[2] + self.frame_rad),
@@ -251,7 +215,7 @@ impl ContactWorld {
         self.angles = (s.pinion[2], s.gear[2]);
         if let Some((hm, hl)) = self.rotors {
             for (h, [angle, rate]) in [(hm, s.motor), (hl, s.load)] {
-                let body = &mut self.bodies[h];
+                let body = &mut self.sets.bodies[h];
                 let t = body.translation();
                 body.set_position(
                     Pose::from_parts(t, Rotation::from_rotation_z(angle + self.frame_rad)),
@@ -264,7 +228,7 @@ impl ContactWorld {
         for (i, &(h, o)) in self.housings.iter().enumerate() {
             let u = s.housings[i];
             let (p, v) = (self.to_world([u[0], u[1]]), self.to_world([u[2], u[3]]));
-            let body = &mut self.bodies[h];
+            let body = &mut self.sets.bodies[h];
             body.set_translation(Vector::new(o[0] + p[0], o[1] + p[1], o[2]), true);
             body.set_linvel(Vector::new(v[0], v[1], 0.0), true);
         }
@@ -272,17 +236,14 @@ impl ContactWorld {
 
     /// Cumulative angle (in the mesh frame) of a body whose last read angle was `prev`.
     fn unwrapped_angle(&self, h: RigidBodyHandle, prev: f64) -> f64 {
-        let q = self.bodies[h].rotation();
-        let angle = 2.0 * q.z.atan2(q.w) - self.frame_rad;
-        let d = angle - prev;
-        prev + (d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round())
+        unwrapped_angle(&self.sets.bodies[h], self.frame_rad, prev)
     }
 
     /// The bodies' state in the mesh frame, angles unwrapped from the last read.
     pub fn state(&mut self) -> PairState {
         let mut out = PairState::default();
         for (i, h) in [self.handles.0, self.handles.1].into_iter().enumerate() {
-            let body = &self.bodies[h];
+            let body = &self.sets.bodies[h];
             let t = body.translation();
             let p = self.to_mesh([t.x - self.origin[0], t.y - self.origin[1]]);
             let lv = body.linvel();
@@ -306,11 +267,11 @@ impl ContactWorld {
                 self.unwrapped_angle(hl, self.rotor_angles.1),
             );
             self.rotor_angles = (m, l);
-            out.motor = [m, self.bodies[hm].angvel().z];
-            out.load = [l, self.bodies[hl].angvel().z];
+            out.motor = [m, self.sets.bodies[hm].angvel().z];
+            out.load = [l, self.sets.bodies[hl].angvel().z];
         }
         for (i, &(h, o)) in self.housings.iter().enumerate() {
-            let body = &self.bodies[h];
+            let body = &self.sets.bodies[h];
             let (t, lv) = (body.translation(), body.linvel());
             let (p, v) = (self.to_mesh([t.x - o[0], t.y - o[1]]), self.to_mesh([lv.x, lv.y]));
             out.housings[i] = [p[0], p[1], v[0], v[1]];
@@ -335,40 +296,26 @@ impl ContactWorld {
     ) {
         for (i, &(h, _)) in self.housings.iter().enumerate() {
             let fw = self.to_world(housings_n[i]);
-            let body = &mut self.bodies[h];
+            let body = &mut self.sets.bodies[h];
             body.reset_forces(false);
             body.add_force(Vector::new(fw[0], fw[1], 0.0), false);
         }
         if let Some((hm, hl)) = self.rotors {
             for (h, tau) in [(hm, rotors_nm[0]), (hl, rotors_nm[1])] {
-                let body = &mut self.bodies[h];
+                let body = &mut self.sets.bodies[h];
                 body.reset_torques(false);
                 body.add_torque(Vector::new(0.0, 0.0, tau), false);
             }
         }
         for (h, f) in [(self.handles.0, pinion), (self.handles.1, gear)] {
             let fw = self.to_world([f[0], f[1]]);
-            let body = &mut self.bodies[h];
+            let body = &mut self.sets.bodies[h];
             body.reset_forces(false);
             body.reset_torques(false);
             body.add_force(Vector::new(fw[0], fw[1], 0.0), false);
             body.add_torque(Vector::new(0.0, 0.0, f[2]), false);
         }
-        self.pipeline.step(
-            Vector::ZERO,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &self.hook,
-            &(),
-        );
+        self.sets.step(&self.hook);
     }
 
     /// The tooth pairs (pinion tooth, gear tooth) that the narrow phase found
@@ -376,7 +323,7 @@ impl ContactWorld {
     pub fn candidates(&self, out: &mut Vec<(u32, u32)>) {
         out.clear();
         let (cp, cg) = self.hook.colliders;
-        let Some(pair) = self.narrow_phase.contact_pair(cp, cg) else {
+        let Some(pair) = self.sets.narrow_phase.contact_pair(cp, cg) else {
             return;
         };
         let Some(rigid) = pair.rigid() else {
@@ -394,7 +341,7 @@ impl ContactWorld {
 
     /// Rapier's own timers of the last step, ms: (broad phase, narrow phase, solver, whole step).
     pub fn rapier_times_ms(&self) -> [f64; 4] {
-        let c = &self.pipeline.counters;
+        let c = &self.sets.pipeline.counters;
         [
             c.cd.broad_phase_time.time_ms(),
             c.cd.narrow_phase_time.time_ms(),
@@ -405,6 +352,100 @@ impl ContactWorld {
 
     /// Turns rapier's stage timers on (they cost a few clock reads per step).
     pub fn enable_counters(&mut self) {
-        self.pipeline.counters.enable();
+        self.sets.pipeline.counters.enable();
+    }
+}
+
+/// The integration parameters of a contact world stepping by `dt_s`: one
+/// solver iteration (no constraint is left to solve), the narrow phase's
+/// prediction distance [`PREDICTION_DISTANCE_M`], no speed cap, no CCD.
+pub(crate) fn integration_parameters(dt_s: f64) -> IntegrationParameters {
+    let mut params = IntegrationParameters {
+        dt: dt_s,
+        num_solver_iterations: 1,
+        length_unit: 1.0,
+        normalized_prediction_distance: PREDICTION_DISTANCE_M,
+        normalized_max_linear_velocity: f64::MAX,
+        ..IntegrationParameters::default()
+    };
+    params.max_ccd_substeps = 0;
+    params
+}
+
+/// Cumulative angle about z, less `frame_rad`, of `body` whose last read
+/// angle was `prev` (its quaternion only knows it modulo 2π), rad.
+pub(crate) fn unwrapped_angle(body: &RigidBody, frame_rad: f64, prev: f64) -> f64 {
+    let q = body.rotation();
+    let angle = 2.0 * q.z.atan2(q.w) - frame_rad;
+    let d = angle - prev;
+    prev + (d - std::f64::consts::TAU * (d / std::f64::consts::TAU).round())
+}
+
+/// A rigid body that moves in the scene's xy plane (axial motion and tilts
+/// locked) with mass `mass_kg` and polar inertia `inertia_kg_m2` about z, at
+/// rest at `at_m`.
+pub(crate) fn planar_body(mass_kg: f64, inertia_kg_m2: f64, at_m: [f64; 3]) -> RigidBody {
+    RigidBodyBuilder::dynamic()
+        .translation(Vector::new(at_m[0], at_m[1], at_m[2]))
+        .locked_axes(LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y)
+        .additional_mass_properties(MassProperties::new(
+            Vector::ZERO,
+            mass_kg,
+            Vector::new(inertia_kg_m2, inertia_kg_m2, inertia_kg_m2),
+        ))
+        .can_sleep(false)
+        .build()
+}
+
+/// Rapier's sets and pipeline of one world (data and the pipeline that steps it).
+pub(crate) struct RapierSets {
+    pub pipeline: PhysicsPipeline,
+    pub params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    pub narrow_phase: NarrowPhase,
+    pub bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+}
+
+impl RapierSets {
+    /// Sets holding `bodies` and `colliders`, stepped with `params`.
+    pub(crate) fn new(params: IntegrationParameters, bodies: RigidBodySet, colliders: ColliderSet) -> Self {
+        RapierSets {
+            pipeline: PhysicsPipeline::new(),
+            params,
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+        }
+    }
+
+    /// One step of the pipeline without gravity, the contact pairs filtered by `hooks`.
+    pub(crate) fn step(&mut self, hooks: &dyn PhysicsHooks) {
+        self.pipeline.step(
+            Vector::ZERO,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            hooks,
+            &(),
+        );
     }
 }

@@ -335,6 +335,16 @@ impl LumpedTrain {
         &self.probes
     }
 
+    /// The speed regulation of the rigid mode (None without one).
+    pub fn governor(&self) -> Option<&SpeedGovernor> {
+        self.governor.as_ref()
+    }
+
+    /// Shaft indices of the drive's input and load links.
+    pub fn drive_shafts(&self) -> (usize, usize) {
+        (self.input_shaft, self.load_shaft)
+    }
+
     /// The load torque T_L = T_in/ρ_L on the load link, N·m.
     pub fn load_torque_nm(&self) -> f64 {
         self.load_torque_nm
