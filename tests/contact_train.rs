@@ -277,3 +277,45 @@ fn cli_contact_on_the_two_stage_scene_writes_the_probe_channels() {
         "{stderr}"
     );
 }
+
+/// One mesh, two assemblies of the same contact physics (the pair model's
+/// mesh frame against the train's scene frame, rapier stepping either): they
+/// differ by the rounding of the frame rotations only (measured 5e-12 of the
+/// mesh force's rms over 0.1 s); 1e-9 of the signal's rms bounds it.
+const SAME_PHYSICS_REL: f64 = 1e-9;
+
+#[test]
+fn one_mesh_rig_a_train_contact_runs_as_the_pair_contact_model() {
+    use geartwin::contact::{
+        simulate_contact, simulate_contact_train, CandidateSource, ContactModel, ContactRunOptions,
+    };
+    let rig = geartwin::scene::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/rig_a.urdf")).unwrap();
+    let options = ContactOptions {
+        corner_contact: false,
+        candidates: CandidateSource::Kinematic,
+        ..ContactOptions::default()
+    };
+    let opts = ContactRunOptions {
+        settle_s: 0.05,
+        motion_rate_hz: 0.0,
+        ..ContactRunOptions::new(0.05, 102_400.0)
+    };
+    let pair = ContactModel::from_rig(&rig, "main", options).unwrap();
+    let p = simulate_contact(&pair, &opts, &mut |_| {}).unwrap();
+    let train = ContactTrain::from_rig(&rig, options).unwrap();
+    let t = simulate_contact_train(&train, &opts, &mut |_| {}).unwrap();
+    for (pair_name, train_name) in [("dte", "train:dte:main"), ("mesh_force", "train:mesh_force:main")] {
+        let (a, b) = (
+            p.simulation.channel(pair_name).unwrap(),
+            t.simulation.channel(train_name).unwrap(),
+        );
+        let scale = common::rms(a.iter().copied());
+        let diff = common::rms(a.iter().zip(b).map(|(x, y)| x - y));
+        println!("{pair_name}: rms difference {diff:e} of {scale:e}");
+        // Source: same physics; SAME_PHYSICS_REL of the signal's rms.
+        assert!(
+            diff <= SAME_PHYSICS_REL * scale,
+            "{pair_name}: rms difference {diff} of {scale}"
+        );
+    }
+}

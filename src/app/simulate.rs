@@ -326,33 +326,13 @@ fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
         );
     }
     render::check_run_outputs(args.rrd.as_deref(), args.frames)?;
-    let opts = ContactRunOptions {
-        settle_s: args.settle_s,
-        ..ContactRunOptions::new(args.duration_s, args.sample_rate_hz * OVERSAMPLE as f64)
-    };
-    let bar = progress_bar(&format!(
-        "contact model: {:.3} s of `{}` after {:.3} s of settling",
-        args.duration_s,
-        rig.name(),
-        args.settle_s
-    ));
+    let (opts, bar) = contact_run_start(args, &format!("`{}`", rig.name()));
     let run = simulate_contact(&model, &opts, &mut |f| bar.set_position((f * 1000.0) as u64))
         .with_context(|| format!("simulating mesh `{mesh}` with the contact model"))?;
     bar.finish_and_clear();
     let st = &run.stats;
     let rec = report(&run.simulation, rig, args, st.wall_s, &mut out)?;
-    let _ = writeln!(
-        out,
-        "contact model: {} steps of {:.3} µs, {:.2} µs/step ({:.2} in the contact law, {:.2} in rapier); \
-         {:.2} tooth pairs tested and {:.2} loaded per step",
-        st.steps,
-        st.time_step_s * 1e6,
-        st.wall_s / st.steps.max(1) as f64 * 1e6,
-        st.forces_s / st.steps.max(1) as f64 * 1e6,
-        st.rapier_s / st.steps.max(1) as f64 * 1e6,
-        st.candidates_per_step,
-        st.contacts_per_step
-    );
+    let _ = writeln!(out, "{}", cost_line("contact model", st));
     if let Some(path) = &args.rrd {
         write_rrd(rig, &run.motion, &rec, path, args, &mut out)?;
     }
@@ -387,17 +367,7 @@ fn run_contact_train(rig: &Rig, args: &SimulateArgs) -> Result<String> {
             "(--modes: the contact model of a train shares the lumped train's linearisation; see --model train --modes)"
         );
     }
-    let opts = ContactRunOptions {
-        settle_s: args.settle_s,
-        motion_rate_hz: 0.0,
-        ..ContactRunOptions::new(args.duration_s, args.sample_rate_hz * OVERSAMPLE as f64)
-    };
-    let bar = progress_bar(&format!(
-        "contact model: {:.3} s of the train `{}` after {:.3} s of settling",
-        args.duration_s,
-        rig.name(),
-        args.settle_s
-    ));
+    let (opts, bar) = contact_run_start(args, &format!("the train `{}`", rig.name()));
     let run =
         simulate_contact_train(&model, &opts, &mut |f| bar.set_position((f * 1000.0) as u64)).with_context(|| {
             format!(
@@ -408,19 +378,38 @@ fn run_contact_train(rig: &Rig, args: &SimulateArgs) -> Result<String> {
     bar.finish_and_clear();
     let st = &run.stats;
     report(&run.simulation, rig, args, st.wall_s, &mut out)?;
-    let _ = writeln!(
-        out,
-        "contact model of the train: {} steps of {:.3} µs, {:.2} µs/step ({:.2} in the contact law, {:.2} in rapier); \
+    let _ = writeln!(out, "{}", cost_line("contact model of the train", st));
+    Ok(out)
+}
+
+/// A contact run's options from the command line (oversampled as the lumped
+/// models' runs) and its progress bar, naming `what` runs.
+fn contact_run_start(args: &SimulateArgs, what: &str) -> (ContactRunOptions, ProgressBar) {
+    let opts = ContactRunOptions {
+        settle_s: args.settle_s,
+        ..ContactRunOptions::new(args.duration_s, args.sample_rate_hz * OVERSAMPLE as f64)
+    };
+    let bar = progress_bar(&format!(
+        "contact model: {:.3} s of {what} after {:.3} s of settling",
+        args.duration_s, args.settle_s
+    ));
+    (opts, bar)
+}
+
+/// One line on where a contact run's time went.
+fn cost_line(what: &str, st: &crate::contact::ContactStats) -> String {
+    let per_step_us = |s: f64| s / st.steps.max(1) as f64 * 1e6;
+    format!(
+        "{what}: {} steps of {:.3} µs, {:.2} µs/step ({:.2} in the contact law, {:.2} in rapier); \
          {:.2} tooth pairs tested and {:.2} loaded per step",
         st.steps,
         st.time_step_s * 1e6,
-        st.wall_s / st.steps.max(1) as f64 * 1e6,
-        st.forces_s / st.steps.max(1) as f64 * 1e6,
-        st.rapier_s / st.steps.max(1) as f64 * 1e6,
+        per_step_us(st.wall_s),
+        per_step_us(st.forces_s),
+        per_step_us(st.rapier_s),
         st.candidates_per_step,
         st.contacts_per_step
-    );
-    Ok(out)
+    )
 }
 
 fn progress_bar(message: &str) -> ProgressBar {

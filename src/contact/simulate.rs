@@ -159,15 +159,13 @@ impl StepGrid {
         let dt = 1.0 / fs / per_sample as f64;
         let settle_samples = (opts.settle_s * fs).round() as usize;
         let samples = (opts.duration_s * fs).round() as usize;
-        let total_steps = (settle_samples + samples) * per_sample;
-        let t0 = -(settle_samples as f64) / fs;
         Ok(StepGrid {
             per_sample,
             dt,
             settle_samples,
             samples,
-            total_steps,
-            t0,
+            total_steps: (settle_samples + samples) * per_sample,
+            t0: -(settle_samples as f64) / fs,
         })
     }
 }

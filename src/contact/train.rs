@@ -110,27 +110,33 @@ impl ContactTrain {
     /// The contact model of `rig`'s gear train (every mesh reached from the drive's input).
     pub fn from_rig(rig: &Rig, options: ContactOptions) -> Result<Self, ContactError> {
         let scene_error = |what: String| ContactError::Scene(rig.source().display().to_string(), what);
-        if let Some(h) = rig.housings().first() {
-            return Err(scene_error(format!(
-                "housing `{}`: the contact model of a train takes bearings on ground only",
-                h.name
-            )));
-        }
-        if let Some(c) = rig.couplings().first() {
-            return Err(scene_error(format!(
-                "coupling `{}` between `{}` and `{}`: the contact model of a train has no rotors \
-                 (the drive acts on the shafts' links)",
-                c.name, c.from, c.to
-            )));
-        }
-        if let Some(m) = rig
-            .meshes()
+        // Every element it cannot take, named at once.
+        let mut refused: Vec<String> = rig
+            .housings()
             .iter()
-            .find(|m| m.friction_coefficient.is_some_and(|mu| mu != 0.0))
-        {
+            .map(|h| format!("housing `{}` (bearings on ground only)", h.name))
+            .collect();
+        refused.extend(rig.couplings().iter().map(|c| {
+            format!(
+                "coupling `{}` between `{}` and `{}` (no rotors: the drive acts on the shafts' links)",
+                c.name, c.from, c.to
+            )
+        }));
+        refused.extend(
+            rig.meshes()
+                .iter()
+                .filter(|m| m.friction_coefficient.is_some_and(|mu| mu != 0.0))
+                .map(|m| {
+                    format!(
+                        "mesh `{}` has tooth friction (none, as in the lumped train)",
+                        m.spec.name
+                    )
+                }),
+        );
+        if !refused.is_empty() {
             return Err(scene_error(format!(
-                "mesh `{}` has tooth friction: the contact model of a train takes none (as the lumped train)",
-                m.spec.name
+                "the contact model of a train cannot take {}",
+                refused.join("; ")
             )));
         }
         let tvms = TvmsOptions::default();
@@ -562,6 +568,9 @@ fn train_recording(
     Ok(rec)
 }
 
+/// Named channels of a scene's probes (channel name, samples).
+pub type SceneChannels = Vec<(String, Vec<f64>)>;
+
 /// The scene's accelerometer, DTE and mesh-force channels of the train's
 /// contact model at t_k = k / f_s, k < `samples`, after `settle_s` of
 /// settling: run at 8 × f_s and decimated through the anti-aliasing filter,
@@ -572,7 +581,7 @@ pub fn simulate_contact_train_channels(
     samples: usize,
     sample_rate_hz: f64,
     settle_s: f64,
-) -> Result<(Vec<(String, Vec<f64>)>, ContactStats), ContactError> {
+) -> Result<(SceneChannels, ContactStats), ContactError> {
     let oversample = crate::app::simulate::OVERSAMPLE;
     let opts = ContactRunOptions {
         settle_s,
