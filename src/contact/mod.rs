@@ -7,6 +7,8 @@
 //! - [`model`]: the description built from a `Rig` (parameters identical to the
 //!   6-DOF lumped model's, or to the 8-DOF model's with a drive train) and the
 //!   forces of one instant;
+//! - [`tooth_law`]: one mesh's tooth-contact law (exact flanks, TVMS,
+//!   damping, friction), shared by the pair and the train;
 //! - [`world`]: the rapier world — bodies, per-tooth convex pieces, and the
 //!   [`world::ToothContactHook`] that keeps rapier's rigid response out of the
 //!   gear-pair contacts;
@@ -47,6 +49,7 @@
 pub mod flank;
 pub mod model;
 pub mod simulate;
+pub mod tooth_law;
 pub mod train;
 pub mod world;
 

@@ -41,9 +41,9 @@
 
 use std::f64::consts::PI;
 
-use super::flank::{ContactKind, FlankContact, FlankSide, MeshFlanks, Pose2};
+use super::flank::{FlankContact, FlankSide, MeshFlanks, Pose2};
+pub(crate) use super::tooth_law::ToothLaw;
 use super::ContactError;
-use crate::gear::ContactPair;
 use crate::lumped::ball_bearing::{deflection_under, set_force_n, set_tangent_n_per_m, static_bearing_load_n};
 use crate::lumped::pair_table::PairTable;
 use crate::lumped::{BallBearing, Lumped6, Lumped8, RadialSupport, StiffnessSource};
@@ -53,9 +53,6 @@ use crate::stiffness::{MeshStiffness, TvmsOptions};
 /// Roll-length margin of the closed-form pair selection, m: beyond the active
 /// profile by more than the corner contact reaches (~0.4 mm at rig A's load).
 pub(crate) const KINEMATIC_MARGIN_M: f64 = 2e-3;
-
-/// Velocity scale of the friction regularisation v₀, m/s.
-const FRICTION_REGULARISATION_M_PER_S: f64 = 1e-3;
 
 /// Options of the contact model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -749,125 +746,6 @@ impl ContactModel {
     }
 }
 
-/// One mesh's tooth-contact law (module notes: the exact flanks, the
-/// pair-resolved TVMS, the shared mesh damping, friction), borrowed from a
-/// pair model ([`ContactModel::tooth_law`]) or from a train's mesh
-/// (`super::train`): one implementation for both.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct ToothLaw<'a> {
-    /// The flanks.
-    pub flanks: &'a MeshFlanks,
-    /// Stiffness tables and profile deviations.
-    pub stiffness: &'a MeshStiffness,
-    /// The pair-resolved stiffness table.
-    pub table: &'a PairTable,
-    /// Whether the pinion's and the gear's flanks carry profile deviations.
-    pub has_deviations: (bool, bool),
-    /// Backlash, m (default 0).
-    pub backlash_m: f64,
-    /// Tip-corner contact off the line of action (default true).
-    pub corner_contact: bool,
-    /// Mesh damping c_m, N·s/m.
-    pub damping_n_s_per_m: f64,
-    /// Tooth friction μ (default 0).
-    pub friction_coefficient: f64,
-    /// Toothing centres' offsets from the rotation axes in the body frames, m.
-    pub eccentric_offsets_m: ([f64; 2], [f64; 2]),
-}
-
-impl ToothLaw<'_> {
-    /// Toothing placements of a state (the eccentric offsets turned with the bodies).
-    pub(crate) fn toothing_poses(&self, s: &PairState) -> (Pose2, Pose2) {
-        let place = |c: [f64; 3], off: [f64; 2]| {
-            let (sn, cs) = c[2].sin_cos();
-            Pose2 {
-                centre_m: [c[0] + cs * off[0] - sn * off[1], c[1] + sn * off[0] + cs * off[1]],
-                angle_rad: c[2],
-            }
-        };
-        (
-            place(s.pinion, self.eccentric_offsets_m.0),
-            place(s.gear, self.eccentric_offsets_m.1),
-        )
-    }
-
-    /// Adds the loaded contacts among the tooth pairs `drive` (drive flanks)
-    /// and `coast` (coast flanks) at the bodies' state `s` (mesh frame) to
-    /// `out`: its contacts, the forces on both bodies and the mesh force.
-    pub(crate) fn tooth_forces(&self, s: &PairState, drive: &[(u32, u32)], coast: &[(u32, u32)], out: &mut PairForces) {
-        let (p, g) = self.toothing_poses(s);
-        let ms = self.stiffness;
-        for (pairs, is_drive) in [(drive, true), (coast, false)] {
-            for &(tp, tg) in pairs {
-                let c = if is_drive {
-                    let dev_p = |roll: f64| {
-                        if self.has_deviations.0 {
-                            ms.profile_errors_m(&pair(tp, tg, roll, 0.0)).0
-                        } else {
-                            0.0
-                        }
-                    };
-                    let dev_g = |roll: f64| {
-                        if self.has_deviations.1 {
-                            ms.profile_errors_m(&pair(tp, tg, 0.0, roll)).1
-                        } else {
-                            0.0
-                        }
-                    };
-                    self.flanks.drive_contact(&p, &g, tp, tg, &dev_p, &dev_g)
-                } else {
-                    self.flanks.coast_contact(&p, &g, tp, tg, self.backlash_m)
-                };
-                let Some(c) = c else { continue };
-                if c.gap_m >= 0.0 || (!self.corner_contact && c.kind != ContactKind::Conjugate) {
-                    continue;
-                }
-                let k = self.table.pair_stiffness(&pair(tp, tg, c.pinion_roll_m, c.gear_roll_m));
-                if k <= 0.0 {
-                    continue;
-                }
-                out.contacts.push(LoadedToothContact {
-                    contact: c,
-                    teeth: (tp, tg),
-                    drive: is_drive,
-                    stiffness_n_per_m: k,
-                    normal_force_n: 0.0,
-                    friction_force_n: 0.0,
-                });
-            }
-        }
-        let k_sum: f64 = out.contacts.iter().map(|c| c.stiffness_n_per_m).sum();
-        let c_m = self.damping_n_s_per_m;
-        let mu = self.friction_coefficient;
-        for lc in out.contacts.iter_mut() {
-            let c = &lc.contact;
-            let (n, pt) = (c.normal, c.point_m);
-            // Velocities of the contact point as a point of each body.
-            let vel = |body: [f64; 3], rate: [f64; 3]| {
-                [
-                    rate[0] - rate[2] * (pt[1] - body[1]),
-                    rate[1] + rate[2] * (pt[0] - body[0]),
-                ]
-            };
-            let (vp, vg) = (vel(s.pinion, s.pinion_rate), vel(s.gear, s.gear_rate));
-            let rel = [vp[0] - vg[0], vp[1] - vg[1]];
-            // Overlap rate: the pinion's point advancing on the gear's along n.
-            let overlap_rate = rel[0] * n[0] + rel[1] * n[1];
-            let f_n = (lc.stiffness_n_per_m * -c.gap_m + c_m * overlap_rate * lc.stiffness_n_per_m / k_sum).max(0.0);
-            let tangent = [-n[1], n[0]];
-            let slide = rel[0] * tangent[0] + rel[1] * tangent[1];
-            // Friction on the gear drags it along the pinion's sliding direction.
-            let f_t = mu * f_n * (slide / FRICTION_REGULARISATION_M_PER_S).tanh();
-            lc.normal_force_n = f_n;
-            lc.friction_force_n = f_t;
-            let f = [f_n * n[0] + f_t * tangent[0], f_n * n[1] + f_t * tangent[1]];
-            add_force(&mut out.gear, s.gear, pt, f);
-            add_force(&mut out.pinion, s.pinion, pt, [-f[0], -f[1]]);
-            out.mesh_force_n += if lc.drive { f_n } else { -f_n };
-        }
-    }
-}
-
 /// The gear pair's lumped model and the drive train of mesh `mesh_name` of
 /// `rig`: [`Lumped6::from_rig`] where the drive acts on the gears' links,
 /// [`Lumped8::from_rig`] (its pair, and the drive train) where it acts on a
@@ -1068,22 +946,4 @@ fn housings(rig: &Rig, gears: [&str; 2]) -> Result<Vec<HousingBody>, ContactErro
         });
     }
     Ok(out)
-}
-
-fn pair(tp: u32, tg: u32, pinion_roll_m: f64, gear_roll_m: f64) -> ContactPair {
-    ContactPair {
-        mesh_index: 0,
-        pinion_tooth: tp,
-        gear_tooth: tg,
-        pinion_roll_m,
-        gear_roll_m,
-    }
-}
-
-/// Adds force f at point pt to a body centred at `centre`: [f_x, f_y, τ_z].
-#[inline]
-fn add_force(acc: &mut [f64; 3], centre: [f64; 3], pt: [f64; 2], f: [f64; 2]) {
-    acc[0] += f[0];
-    acc[1] += f[1];
-    acc[2] += (pt[0] - centre[0]) * f[1] - (pt[1] - centre[1]) * f[0];
 }
