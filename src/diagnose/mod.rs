@@ -14,7 +14,8 @@
 //! 4. **calibrate** ([`calibrate`]): the mesh stiffness scale and mesh damping
 //!    ratio within stated bounds, kept only if the held-out half improves;
 //! 5. **hypothesise**: the catalogue effects ([`effects`]) whose signatures
-//!    match the located families;
+//!    match the located families (every fittable one when nothing is
+//!    located in the first round);
 //! 6. **fit** ([`fit`]; a tooth breakage in [`breakage`]): each candidate's
 //!    parameters on half A of the revolutions, candidates in parallel (rayon);
 //! 7. **select**: the candidate that lowers the objective most on the held-out
@@ -425,7 +426,12 @@ pub fn diagnose(
             break;
         }
         let located = locate::locate(rec_sync, &base.sync);
-        let candidates = if opts.all_candidates && round == 0 {
+        // Nothing located in the first round: the effect, if any, is below
+        // every family's bar (concealed), so every fittable candidate is
+        // fitted and the held-out gain alone decides. The controls' largest
+        // held-out gain over every candidate is 1.74 (8 controls,
+        // `examples/null_gains`), far below the keep bars.
+        let candidates = if (opts.all_candidates || located.is_empty()) && round == 0 {
             every_candidate()
         } else {
             hypothesise(&located, &kept, rec)
