@@ -9,6 +9,7 @@
 use std::path::Path;
 
 use geartwin::diagnose::concealed::Normal;
+use geartwin::diagnose::train_diagnose;
 use geartwin::diagnose::train_fit::{self, TrainCalibration};
 use geartwin::lumped::{simulate_train_channels, LumpedTrain};
 use geartwin::record::{ChannelMeta, OperatingPoint, Recording};
@@ -137,13 +138,13 @@ fn diagnose_names_the_shaft_of_a_broken_tooth_and_nothing_on_a_control() {
     let healthy = rig();
     let (_, cal) = updated(&healthy);
     // Control: another healthy recording. No shaft located, no finding.
-    let control = train_fit::diagnose(&healthy, &recording(&healthy, 0.1, 3), &cal, false, &quiet).unwrap();
+    let control = train_diagnose::diagnose(&healthy, &recording(&healthy, 0.1, 3), &cal, false, &quiet).unwrap();
     assert!(control.findings.is_empty(), "control: {:#?}", control.findings);
     // A tooth of the output gear (64 teeth, module 1.5 mm) broken 0.75 mm
     // from the tip: the output shaft's lines rise.
     let mut broken = healthy.clone();
-    geartwin::diagnose::train_fit::break_tooth(&mut broken, "gear_64", 0.75e-3);
-    let d = train_fit::diagnose(&healthy, &recording(&broken, 0.1, 4), &cal, false, &quiet).unwrap();
+    train_diagnose::break_tooth(&mut broken, "gear_64", 0.75e-3);
+    let d = train_diagnose::diagnose(&healthy, &recording(&broken, 0.1, 4), &cal, false, &quiet).unwrap();
     assert_eq!(
         d.located.first().map(|e| e.shaft.as_str()),
         Some("output_shaft"),

@@ -10,7 +10,8 @@ use anyhow::{Context, Result};
 use serde_json::{json, Value};
 
 use super::diagnose::DiagnoseArgs;
-use crate::diagnose::train_fit::{self, TrainCalibration, TrainDiagnosis};
+use crate::diagnose::train_diagnose::{self, BreakageCandidate, ShaftExcess, TrainDiagnosis};
+use crate::diagnose::train_fit::TrainCalibration;
 use crate::plot::{stacked_panels, Panel, Series};
 use crate::record::Recording;
 use crate::{record, scene};
@@ -35,7 +36,7 @@ pub fn run(args: &DiagnoseArgs, calibration: &Path) -> Result<String> {
     let cal = read_calibration(calibration)?;
     let started = std::time::Instant::now();
     let progress = |m: &str| eprintln!("diagnose: {m}");
-    let d = train_fit::diagnose(&rig, &rec, &cal, args.all_candidates, &progress).with_context(|| {
+    let d = train_diagnose::diagnose(&rig, &rec, &cal, args.all_candidates, &progress).with_context(|| {
         format!(
             "diagnosing {} against {} and {}",
             args.recording.display(),
@@ -73,14 +74,14 @@ pub fn run(args: &DiagnoseArgs, calibration: &Path) -> Result<String> {
     Ok(out)
 }
 
-fn excess_sentence(e: &train_fit::ShaftExcess) -> String {
+fn excess_sentence(e: &ShaftExcess) -> String {
     format!(
         "{}: the lines of {} stand {:+.1} dB against the healthy baseline ({:.1} dB re the mesh lines, baseline {:.1} dB, tolerance {:.1} dB; {:.1} σ of the noise)",
         e.channel, e.shaft, e.excess_db, e.level_db, e.baseline_db, e.tolerance_db, e.z
     )
 }
 
-fn finding_sentence(f: &train_fit::BreakageCandidate, confidence: f64) -> String {
+fn finding_sentence(f: &BreakageCandidate, confidence: f64) -> String {
     format!(
         "tooth_breakage on {} ({}): {:.2} mm lost from the tip; the held-out χ² of the shaft levels falls from {:.1} to {:.1} (confidence {:.2})",
         f.gear,
@@ -101,7 +102,7 @@ fn report_json(d: &TrainDiagnosis, cal: &TrainCalibration) -> Value {
             .iter()
             .find(|s| s.link == shaft)
             .map_or(1.0, |s| s.order);
-        [o * hz, train_fit::MAX_ORDER * hz]
+        [o * hz, crate::diagnose::train_fit::MAX_ORDER * hz]
     };
     let missing = d.findings.iter().any(|(_, c)| *c >= 0.5);
     json!({
@@ -219,8 +220,8 @@ fn html(d: &TrainDiagnosis, cal: &TrainCalibration) -> String {
         let _ = write!(
             s,
             "<li>No shaft's lines stand above the healthy baseline by their tolerance (at least {} dB, twice the baseline's spread) and {} σ of the noise in any channel.</li>",
-            train_fit::LOCATE_EXCESS_DB,
-            train_fit::LOCATE_Z
+            train_diagnose::LOCATE_EXCESS_DB,
+            train_diagnose::LOCATE_Z
         );
     }
     for e in &d.located {

@@ -203,12 +203,18 @@ pub fn edit_bearing(text: &str, name: &str, s: &Support) -> Result<String> {
             edits.push((before..close, format!("{missing}\n{indent}")));
         }
     }
+    Ok(apply_edits(text, edits))
+}
+
+/// `text` with each (byte range, replacement) of `edits` made; the ranges
+/// must not overlap (they are applied from the last to the first).
+pub(crate) fn apply_edits(text: &str, mut edits: Vec<(Range<usize>, String)>) -> String {
     edits.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
     let mut out = text.to_string();
     for (r, new) in edits {
         out.replace_range(r, &new);
     }
-    Ok(out)
+    out
 }
 
 fn check_reloaded(rig: &Rig, name: &str, s: &Support) -> Result<()> {

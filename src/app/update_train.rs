@@ -219,10 +219,5 @@ pub fn edit_train(text: &str, cal: &TrainCalibration) -> Result<String> {
             }
         }
     }
-    edits.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
-    let mut out = text.to_string();
-    for (r, v) in edits {
-        out.replace_range(r, &v);
-    }
-    Ok(out)
+    Ok(super::update::apply_edits(text, edits))
 }

@@ -35,6 +35,7 @@ pub mod orders;
 pub mod profile;
 pub mod report;
 pub mod sync;
+pub mod train_diagnose;
 pub mod train_fit;
 
 use rayon::prelude::*;
@@ -292,6 +293,31 @@ impl Aligned {
     }
 }
 
+/// The input (pinion) shaft's nominal rate, Hz: the recording's operating
+/// point, else the scene's drive.
+pub fn nominal_input_hz(rig: &Rig, rec: &Recording) -> f64 {
+    rec.operating_point
+        .pinion_shaft_hz()
+        .unwrap_or(rig.drive().speed_rad_per_s / std::f64::consts::TAU)
+}
+
+/// A recording's channels that the scene's probes give.
+pub fn scene_channels(rig: &Rig, rec: &Recording) -> Result<Vec<(String, Vec<f64>)>, DiagnoseError> {
+    let names: Vec<String> = rig.channels().iter().map(|s| s.to_string()).collect();
+    let out: Vec<(String, Vec<f64>)> = rec
+        .signal_channels()
+        .filter(|c| names.contains(&c.name))
+        .map(|c| (c.name.clone(), c.samples.clone()))
+        .collect();
+    if out.is_empty() {
+        return Err(DiagnoseError::Input(format!(
+            "no channel of the recording is one of the scene's probes ({})",
+            names.join(", ")
+        )));
+    }
+    Ok(out)
+}
+
 /// Step 1 (align): the tacho's speed profile, the nominal model on it at the
 /// recording's torque, and the recording's synchronous picture.
 pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Aligned, DiagnoseError> {
@@ -307,11 +333,7 @@ pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Align
     let teeth = [nominal.teeth(Shaft::Pinion)?, nominal.teeth(Shaft::Gear)?];
     let fs = rec.sample_rate_hz;
     let n = rec.len();
-    let nominal_hz = rec
-        .operating_point
-        .pinion_shaft_hz()
-        .unwrap_or(rig.drive().speed_rad_per_s / std::f64::consts::TAU);
-    let pulses = pinion_pulses(rec, teeth[0], nominal_hz)?;
+    let pulses = pinion_pulses(rec, teeth[0], nominal_input_hz(rig, rec))?;
     let (omega, phi0, drift) = fit_speed_profile(&pulses)?;
     let smooth = sync::profile_pulse_times(&pulses, omega, phi0, drift);
     let rms = (pulses.iter().zip(&smooth).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / pulses.len() as f64).sqrt();
@@ -347,18 +369,7 @@ pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Align
         angle_at_zero_rad: phi0_model,
         drift,
     };
-    let model_channels: Vec<String> = rig.channels().iter().map(|s| s.to_string()).collect();
-    let channels: Vec<(String, Vec<f64>)> = rec
-        .signal_channels()
-        .filter(|c| model_channels.contains(&c.name))
-        .map(|c| (c.name.clone(), c.samples.clone()))
-        .collect();
-    if channels.is_empty() {
-        return Err(DiagnoseError::Input(format!(
-            "no channel of the recording is one of the scene's probes ({})",
-            model_channels.join(", ")
-        )));
-    }
+    let channels = scene_channels(rig, rec)?;
     let rec_sync = clock.analyse(&channels)?;
     Ok(Aligned {
         nominal,

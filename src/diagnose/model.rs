@@ -54,6 +54,19 @@ pub struct ModelSpec {
     pub delay_s: f64,
 }
 
+/// Scales every gear's Young's modulus, in the meshes and in the gear list
+/// alike, by `s`: every term of the potential-energy TVMS is proportional to
+/// it, so the mesh stiffness scales by `s`.
+pub(crate) fn scale_mesh_stiffness(rig: &mut Rig, s: f64) {
+    for m in &mut rig.meshes {
+        m.spec.pinion.material.youngs_modulus_pa *= s;
+        m.spec.gear.material.youngs_modulus_pa *= s;
+    }
+    for g in &mut rig.gears {
+        g.spec.material.youngs_modulus_pa *= s;
+    }
+}
+
 /// A simulated run in the recording's layout.
 #[derive(Debug, Clone)]
 pub struct SimSignals {
@@ -169,16 +182,7 @@ impl ModelSpec {
     /// The rig with the stiffness scale applied.
     fn scaled_rig(&self) -> Rig {
         let mut rig = self.rig.clone();
-        let s = self.stiffness_scale;
-        if (s - 1.0).abs() > 0.0 {
-            for m in &mut rig.meshes {
-                m.spec.pinion.material.youngs_modulus_pa *= s;
-                m.spec.gear.material.youngs_modulus_pa *= s;
-            }
-            for g in &mut rig.gears {
-                g.spec.material.youngs_modulus_pa *= s;
-            }
-        }
+        scale_mesh_stiffness(&mut rig, self.stiffness_scale);
         rig
     }
 

@@ -300,6 +300,8 @@ pub struct OrderPicture {
     pub noise: [Vec<Vec<f64>>; 2],
     /// The same over all blocks: [power, noise] per channel and bin.
     pub whole: [Vec<Vec<f64>>; 2],
+    /// What every bin is ([`line_kinds`] up to the picture's top).
+    pub kinds: Vec<LineKind>,
 }
 
 /// Which blocks an evaluation uses.
@@ -538,6 +540,7 @@ pub fn picture(
         power: [pa, pb],
         noise: [na, nb],
         whole: [pw, nw],
+        kinds: line_kinds(layout, max_order),
     })
 }
 

@@ -7,9 +7,9 @@
 //!   optionally, a mounting resonance between the bearing and the sensor
 //!   ([`HousingSensor`]: f_h, ζ_h), whose transmissibility multiplies the
 //!   model's line amplitudes (exact for line spectra of a linear mount);
-//! - for the whole train, the scale of the analytic mesh stiffness and the
-//!   mesh damping ratio (the two things the nominal model holds uncertain,
-//!   as in `diagnose`'s calibration), on a grid, each point a simulation;
+//! - for the whole train, the scales of the analytic mesh stiffness and of
+//!   the bearings' stiffness and the mesh damping ratio (what the replica
+//!   holds uncertain), on a grid, each point a simulation;
 //!
 //! minimising the mesh-line error over the mesh harmonics
 //! ```text
@@ -28,19 +28,14 @@
 //! 10 log₁₀(S_cs / M_c) in dB; with several healthy recordings, their mean and
 //! spread.
 //!
-//! **Diagnosis** ([`locate_against_baseline`]): a localised tooth fault
-//! modulates the mesh once a turn of its shaft and raises that shaft's
-//! sidebands relative to the mesh harmonics (McFadden & Smith 1985); the
-//! excess over the baseline, against a tolerance (3 dB or twice the
-//! baseline's spread) and the noise of the block means, locates the shaft.
-//! The shaft's low harmonics are left out: unbalance and misalignment, which
-//! change with mounting and load, dominate them.
+//! The diagnosis against that baseline is [`super::train_diagnose`].
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::orders::{line_kinds, picture, track_input, Blocks, LineKind, OrderPicture, TrainLayout};
-use super::DiagnoseError;
+use super::orders::{picture, track_input, Blocks, LineKind, OrderPicture, TrainLayout};
+use super::train_diagnose::{baseline_levels, merged_baseline};
+use super::{nominal_input_hz, DiagnoseError};
 use crate::lumped::HousingSensor;
 use crate::lumped::{simulate_train_channels, LumpedTrain};
 use crate::record::Recording;
@@ -52,8 +47,6 @@ use crate::stiffness::TvmsOptions;
 pub type ShaftValues = Vec<(String, String, f64)>;
 /// One point of the update's grid fitted: the adjustment, the channels' calibration, J and the model's picture.
 type GridFit = (Adjustment, Vec<ChannelCalibration>, f64, OrderPicture);
-/// One broken-tooth model run: shaft, gear, height lost and the change of the shaft levels.
-type BreakageRun = (String, String, f64, ShaftValues);
 
 /// Highest order compared: the lower of 120 input orders and 0.4 f_s.
 pub const MAX_ORDER: f64 = 120.0;
@@ -94,7 +87,7 @@ pub struct ChannelCalibration {
 }
 
 impl ChannelCalibration {
-    fn mount(&self) -> Option<HousingSensor> {
+    pub(crate) fn mount(&self) -> Option<HousingSensor> {
         Some(HousingSensor {
             frequency_hz: self.mount_frequency_hz?,
             damping_ratio: self.mount_damping_ratio?,
@@ -185,34 +178,13 @@ pub fn adjusted_rig(rig: &Rig, adj: Adjustment) -> Rig {
             *k *= support_scale;
         }
     }
-    for m in &mut rig.meshes {
-        m.spec.pinion.material.youngs_modulus_pa *= stiffness_scale;
-        m.spec.gear.material.youngs_modulus_pa *= stiffness_scale;
-        if let Some(z) = mesh_damping_ratio {
+    super::model::scale_mesh_stiffness(&mut rig, stiffness_scale);
+    if let Some(z) = mesh_damping_ratio {
+        for m in &mut rig.meshes {
             m.spec.damping_ratio = z;
         }
     }
-    for g in &mut rig.gears {
-        g.spec.material.youngs_modulus_pa *= stiffness_scale;
-    }
     rig
-}
-
-/// A recording's channels that the scene's probes give.
-pub fn scene_channels(rig: &Rig, rec: &Recording) -> Result<Vec<(String, Vec<f64>)>, DiagnoseError> {
-    let names: Vec<String> = rig.channels().iter().map(|s| s.to_string()).collect();
-    let out: Vec<(String, Vec<f64>)> = rec
-        .signal_channels()
-        .filter(|c| names.contains(&c.name))
-        .map(|c| (c.name.clone(), c.samples.clone()))
-        .collect();
-    if out.is_empty() {
-        return Err(DiagnoseError::Input(format!(
-            "no channel of the recording is one of the scene's probes ({})",
-            names.join(", ")
-        )));
-    }
-    Ok(out)
 }
 
 /// The recording's order picture and its track.
@@ -221,12 +193,8 @@ pub fn recording_picture(
     layout: &TrainLayout,
     rec: &Recording,
 ) -> Result<(OrderPicture, super::orders::InputTrack), DiagnoseError> {
-    let channels = scene_channels(rig, rec)?;
-    let nominal_hz = rec
-        .operating_point
-        .pinion_shaft_hz()
-        .unwrap_or(rig.drive().speed_rad_per_s / std::f64::consts::TAU);
-    let track = track_input(layout, &channels, rec.sample_rate_hz, nominal_hz)?;
+    let channels = super::scene_channels(rig, rec)?;
+    let track = track_input(layout, &channels, rec.sample_rate_hz, nominal_input_hz(rig, rec))?;
     let max_order = max_order(rec.sample_rate_hz, track.input_hz);
     let pic = picture(layout, &track, &channels, rec.sample_rate_hz, max_order)?;
     Ok((pic, track))
@@ -237,7 +205,7 @@ fn max_order(sample_rate_hz: f64, input_hz: f64) -> f64 {
 }
 
 /// The train model's channels over `samples` samples at a constant `input_hz`.
-fn run_train(
+pub(crate) fn run_train(
     rig: &Rig,
     input_hz: f64,
     samples: usize,
@@ -272,7 +240,7 @@ pub fn model_picture(
     )
 }
 
-fn power_db(x: f64) -> f64 {
+pub(crate) fn power_db(x: f64) -> f64 {
     10.0 * x.max(1e-300).log10()
 }
 
@@ -284,11 +252,10 @@ pub const MIN_LINE_SNR: f64 = 10.0;
 
 /// The mesh harmonics' bins of `rec` channel `c` on `blocks`
 /// that stand [`MIN_LINE_SNR`] above their noise.
-fn mesh_bins(layout: &TrainLayout, rec: &OrderPicture, c: usize, nbins: usize, blocks: Blocks) -> Vec<usize> {
-    let kinds = line_kinds(layout, layout.order_of(nbins.saturating_sub(1)));
+fn mesh_bins(rec: &OrderPicture, c: usize, nbins: usize, blocks: Blocks) -> Vec<usize> {
     let (p, n) = rec.get(blocks, c);
-    (0..nbins.min(kinds.len()))
-        .filter(|&k| kinds[k] == LineKind::Mesh && p[k] >= MIN_LINE_SNR * n[k])
+    (0..nbins.min(rec.kinds.len()))
+        .filter(|&k| rec.kinds[k] == LineKind::Mesh && p[k] >= MIN_LINE_SNR * n[k])
         .collect()
 }
 
@@ -312,7 +279,7 @@ impl<'a> Comparison<'a> {
             model,
             blocks,
             bins: (0..rec.channels.len())
-                .map(|c| mesh_bins(layout, rec, c, nbins, blocks))
+                .map(|c| mesh_bins(rec, c, nbins, blocks))
                 .collect(),
             orders_hz: (0..nbins).map(|k| layout.order_of(k) * rec.input_hz).collect(),
         }
@@ -328,26 +295,42 @@ impl<'a> Comparison<'a> {
             .ok_or_else(|| DiagnoseError::Model(format!("the model has no channel `{name}`")))
     }
 
-    /// Mean squared dB error of channel `c` with gain `gain` and mount `mount`.
-    fn error(&self, c: usize, mc: usize, gain: f64, mount: Option<HousingSensor>) -> f64 {
+    /// Channel `c`'s compared lines: the recording's power in dB, the mount's
+    /// transmissibility there, the model's power and the recording's noise.
+    fn lines(&self, c: usize, mc: usize, mount: Option<HousingSensor>) -> Vec<[f64; 4]> {
         let (p, n) = self.rec.get(self.blocks, c);
         let (m, _) = self.model.get(Blocks::Whole, mc);
-        let bins = &self.bins[c];
-        let sum: f64 = bins
+        self.bins[c]
             .iter()
             .map(|&k| {
                 let t = mount.map_or(1.0, |h| h.transmissibility(self.orders_hz[k]));
-                let e = power_db(p[k]) - power_db(gain * gain * t * t * m[k] + n[k]);
+                [power_db(p[k]), t, m[k], n[k]]
+            })
+            .collect()
+    }
+
+    /// Mean squared dB error of `lines` with gain `gain`.
+    fn error_of(lines: &[[f64; 4]], gain: f64) -> f64 {
+        let sum: f64 = lines
+            .iter()
+            .map(|[p_db, t, m, n]| {
+                let e = p_db - power_db(gain * gain * t * t * m + n);
                 e * e
             })
             .sum();
-        sum / bins.len().max(1) as f64
+        sum / lines.len().max(1) as f64
+    }
+
+    /// Mean squared dB error of channel `c` with gain `gain` and mount `mount`.
+    fn error(&self, c: usize, mc: usize, gain: f64, mount: Option<HousingSensor>) -> f64 {
+        Self::error_of(&self.lines(c, mc, mount), gain)
     }
 
     /// The gain minimising [`Self::error`] (golden section on ln g over 1e-8..1e8), with that error.
     fn best_gain(&self, c: usize, mc: usize, mount: Option<HousingSensor>) -> (f64, f64) {
+        let lines = self.lines(c, mc, mount);
         let (lg, j) = golden_min(
-            |lg| self.error(c, mc, lg.exp(), mount),
+            |lg| Self::error_of(&lines, lg.exp()),
             (1e-8f64).ln(),
             (1e8f64).ln(),
             1e-4,
@@ -491,134 +474,6 @@ pub fn error_with(
     blocks: Blocks,
 ) -> f64 {
     Comparison::new(layout, rec, model, blocks).error_with(cal, false)
-}
-
-/// The baseline levels of a (healthy) recording's picture.
-pub fn baseline_levels(layout: &TrainLayout, rec: &OrderPicture, blocks: Blocks) -> Vec<BaselineLevel> {
-    let mut out = Vec::new();
-    for (c, name) in rec.channels.iter().enumerate() {
-        for (s, sh) in layout.shafts.iter().enumerate() {
-            let (level, _) = shaft_level(layout, rec, c, s, blocks);
-            out.push(BaselineLevel {
-                channel: name.clone(),
-                shaft: sh.link.clone(),
-                level_db: level,
-                spread_db: 0.0,
-            });
-        }
-    }
-    out
-}
-
-/// The baseline of several healthy recordings' levels: per channel and shaft
-/// the mean in dB and the sample standard deviation (the healthy gearbox's
-/// own variation, with load among other things).
-pub fn merged_baseline(levels: &[Vec<BaselineLevel>]) -> Vec<BaselineLevel> {
-    let Some(first) = levels.first() else {
-        return Vec::new();
-    };
-    first
-        .iter()
-        .map(|b| {
-            let v: Vec<f64> = levels
-                .iter()
-                .filter_map(|l| l.iter().find(|x| x.channel == b.channel && x.shaft == b.shaft))
-                .map(|x| x.level_db)
-                .collect();
-            let n = v.len() as f64;
-            let mean = v.iter().sum::<f64>() / n;
-            let spread = if v.len() > 1 {
-                (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-            } else {
-                0.0
-            };
-            BaselineLevel {
-                level_db: mean,
-                spread_db: spread,
-                ..b.clone()
-            }
-        })
-        .collect()
-}
-
-/// Shaft `s`'s sidebands' synchronous power S relative to the mesh harmonics' M, in dB,
-/// and the standard deviation of S from the noise of the block means
-/// (var(|X̄|² − σ²) ≈ 2|X̄|²σ² + σ⁴ per bin, bins independent), relative to M.
-fn shaft_level(layout: &TrainLayout, rec: &OrderPicture, c: usize, s: usize, blocks: Blocks) -> (f64, f64) {
-    let (p, n) = rec.get(blocks, c);
-    let kinds = line_kinds(layout, layout.order_of(p.len().saturating_sub(1)));
-    let mut sync = 0.0;
-    let mut var = 0.0;
-    let mut mesh = 0.0;
-    for k in 0..p.len() {
-        match kinds[k] {
-            LineKind::Mesh => mesh += p[k],
-            LineKind::Sideband(i) if i == s => {
-                sync += p[k] - n[k];
-                var += 2.0 * p[k] * n[k] + n[k] * n[k];
-            }
-            _ => {}
-        }
-    }
-    let mesh = mesh.max(1e-300);
-    (power_db(sync.max(1e-12 * mesh) / mesh), var.sqrt() / mesh)
-}
-
-/// One shaft's excess over the baseline in one channel.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ShaftExcess {
-    /// Channel.
-    pub channel: String,
-    /// Shaft link.
-    pub shaft: String,
-    /// Level of the recording, dB re its mesh lines.
-    pub level_db: f64,
-    /// Baseline level, dB.
-    pub baseline_db: f64,
-    /// Excess, dB.
-    pub excess_db: f64,
-    /// The excess it must reach to be located: the larger of
-    /// [`LOCATE_EXCESS_DB`] and twice the baseline's spread, dB.
-    pub tolerance_db: f64,
-    /// (S − S_baseline) / σ: the excess in standard deviations of the block
-    /// means' noise and the baseline's spread together.
-    pub z: f64,
-}
-
-/// Excess of every shaft in every channel of `rec` over `baseline`, strongest first.
-pub fn locate_against_baseline(
-    layout: &TrainLayout,
-    rec: &OrderPicture,
-    baseline: &[BaselineLevel],
-    blocks: Blocks,
-) -> Vec<ShaftExcess> {
-    let mut out = Vec::new();
-    for (c, name) in rec.channels.iter().enumerate() {
-        for (s, sh) in layout.shafts.iter().enumerate() {
-            let Some(b) = baseline.iter().find(|b| &b.channel == name && b.shaft == sh.link) else {
-                continue;
-            };
-            let (level, sd) = shaft_level(layout, rec, c, s, blocks);
-            let ratio = 10f64.powf(level / 10.0);
-            let base = 10f64.powf(b.level_db / 10.0);
-            out.push(ShaftExcess {
-                channel: name.clone(),
-                shaft: sh.link.clone(),
-                level_db: level,
-                baseline_db: b.level_db,
-                excess_db: level - b.level_db,
-                tolerance_db: LOCATE_EXCESS_DB.max(2.0 * b.spread_db),
-                // The noise of the block means and the baseline's own spread
-                // (a level known to ±s dB is a ratio known to ±s ln10/10 of itself).
-                z: (ratio - base)
-                    / (sd * sd + (base * b.spread_db * std::f64::consts::LN_10 / 10.0).powi(2))
-                        .sqrt()
-                        .max(1e-300),
-            });
-        }
-    }
-    out.sort_by(|a, b| b.excess_db.total_cmp(&a.excess_db));
-    out
 }
 
 /// The result of [`update`].
@@ -807,337 +662,4 @@ pub fn check(rig: &Rig, updated: &Updated, rec: &Recording, name: &str) -> Resul
         ],
         shape_db: [refit(&nominal, &updated.nominal_gains), refit(&after, &c.channels)],
     })
-}
-
-/// Excess over the baseline (dB) a shaft's lines must show to be located.
-pub const LOCATE_EXCESS_DB: f64 = 3.0;
-/// And its significance, in noise standard deviations of the block means.
-pub const LOCATE_Z: f64 = 5.0;
-/// Broken-tooth heights tried, in modules from the tip (2.25 m: the whole tooth of an ISO 53 rack).
-pub const BREAKAGE_MODULES: [f64; 7] = [0.05, 0.1, 0.25, 0.5, 1.0, 1.5, 2.25];
-
-/// One fitted tooth-breakage candidate.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct BreakageCandidate {
-    /// Gear name.
-    pub gear: String,
-    /// Its shaft's link.
-    pub shaft: String,
-    /// Height lost, m (fitted on half A).
-    pub height_lost_m: f64,
-    /// χ² of the shaft levels on half A before and after.
-    pub fit_chi2: [f64; 2],
-    /// The same on the held-out half B.
-    pub held_out_chi2: [f64; 2],
-}
-
-impl BreakageCandidate {
-    /// Fall of χ² on the held-out half.
-    pub fn held_out_gain(&self) -> f64 {
-        self.held_out_chi2[0] - self.held_out_chi2[1]
-    }
-}
-
-/// What one broken-tooth model would show against the baseline.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Sensitivity {
-    /// Gear.
-    pub gear: String,
-    /// Its shaft.
-    pub shaft: String,
-    /// Height lost, m.
-    pub height_lost_m: f64,
-    /// The channel where its shaft's sidebands rise most.
-    pub channel: String,
-    /// By how much over the baseline, dB.
-    pub excess_db: f64,
-    /// The tolerance there, dB.
-    pub tolerance_db: f64,
-}
-
-/// A train diagnosis.
-#[derive(Debug, Clone)]
-pub struct TrainDiagnosis {
-    /// The layout.
-    pub layout: TrainLayout,
-    /// The recording's track.
-    pub track: super::orders::InputTrack,
-    /// Every channel's and shaft's excess over the baseline (whole recording), strongest first.
-    pub excess: Vec<ShaftExcess>,
-    /// The located ones.
-    pub located: Vec<ShaftExcess>,
-    /// Every candidate fitted.
-    pub candidates: Vec<BreakageCandidate>,
-    /// Every broken-tooth model run: what it would raise its shaft's
-    /// sidebands by over this recording's baseline in the channel where they
-    /// rise most, against that channel's tolerance (the sensitivity of the
-    /// diagnosis to a breakage of each size on each gear).
-    pub sensitivity: Vec<Sensitivity>,
-    /// Kept candidates (held-out gain ≥ [`super::KEEP_GAIN`]), best first, with their confidence.
-    pub findings: Vec<(BreakageCandidate, f64)>,
-    /// Mesh-line fit of the updated model on this recording, dB RMS.
-    pub mesh_fit_db: f64,
-    /// Shaft-level fit (RMS over channels and shafts of level − predicted, dB): baseline, and final.
-    pub level_fit_db: [f64; 2],
-    /// The channels of the updated model and of the final one, at the recording's sample times
-    /// (calibrated: gains and mounts applied).
-    pub signals: [Vec<(String, Vec<f64>)>; 2],
-}
-
-/// Shaft levels of a noise-free model picture seen through the calibration's mounts.
-fn model_levels(layout: &TrainLayout, m: &OrderPicture, cal: &TrainCalibration) -> ShaftValues {
-    let mut weighted = m.clone();
-    for (c, name) in m.channels.iter().enumerate() {
-        let mount = cal.channels.iter().find(|x| &x.channel == name).and_then(|x| x.mount());
-        for (k, p) in weighted.whole[0][c].iter_mut().enumerate() {
-            let t = mount.map_or(1.0, |h| h.transmissibility(layout.order_of(k) * m.input_hz));
-            *p *= t * t;
-        }
-        weighted.whole[1][c].iter_mut().for_each(|n| *n = 0.0);
-    }
-    let mut out = Vec::new();
-    for (c, name) in m.channels.iter().enumerate() {
-        for (s, sh) in layout.shafts.iter().enumerate() {
-            out.push((
-                name.clone(),
-                sh.link.clone(),
-                shaft_level(layout, &weighted, c, s, Blocks::Whole).0,
-            ));
-        }
-    }
-    out
-}
-
-/// χ² of the recording's shaft levels on `blocks` against the baseline with
-/// the power ratios `delta` (S/M per channel and shaft; empty: none) added: a
-/// fault's lines add to the healthy gears' own in power (their phases are
-/// unrelated).
-fn level_chi2(
-    layout: &TrainLayout,
-    rec: &OrderPicture,
-    cal: &TrainCalibration,
-    delta: &[(String, String, f64)],
-    blocks: Blocks,
-) -> f64 {
-    locate_against_baseline(layout, rec, &shifted(&cal.baseline, delta), blocks)
-        .iter()
-        .map(|e| e.z * e.z)
-        .sum()
-}
-
-fn shifted(base: &[BaselineLevel], delta: &[(String, String, f64)]) -> Vec<BaselineLevel> {
-    base.iter()
-        .map(|b| {
-            let d = delta
-                .iter()
-                .find(|(c, s, _)| c == &b.channel && s == &b.shaft)
-                .map_or(0.0, |x| x.2);
-            BaselineLevel {
-                level_db: power_db((10f64.powf(b.level_db / 10.0) + d).max(0.0)),
-                ..b.clone()
-            }
-        })
-        .collect()
-}
-
-/// Calibrated channels of the train model over `samples` samples at `input_hz`.
-fn calibrated_run(
-    rig: &Rig,
-    cal: &TrainCalibration,
-    input_hz: f64,
-    samples: usize,
-    sample_rate_hz: f64,
-) -> Result<Vec<(String, Vec<f64>)>, DiagnoseError> {
-    let err = |e: crate::lumped::LumpedError| DiagnoseError::Model(format!("{}: {e}", rig.source().display()));
-    let raw = run_train(rig, input_hz, samples, sample_rate_hz)?;
-    raw.into_iter()
-        .map(|(name, x)| {
-            let c = cal.channels.iter().find(|c| c.channel == name);
-            let x = match c.and_then(|c| c.mount()) {
-                Some(h) => h.apply(&x, sample_rate_hz).map_err(err)?,
-                None => x,
-            };
-            let g = c.map_or(1.0, |c| c.gain);
-            Ok((name, x.into_iter().map(|v| v * g).collect()))
-        })
-        .collect()
-}
-
-/// Diagnoses `rec` against the updated train model `rig` (the scene `update`
-/// wrote) and its calibration: locate the shafts whose sidebands stand above
-/// the healthy baseline, fit a broken tooth on each gear of a located shaft
-/// (every gear with `all_candidates`) on half A, keep it if the held-out half
-/// B's χ² falls by at least [`super::KEEP_GAIN`].
-pub fn diagnose(
-    rig: &Rig,
-    rec: &Recording,
-    cal: &TrainCalibration,
-    all_candidates: bool,
-    progress: super::Progress<'_>,
-) -> Result<TrainDiagnosis, DiagnoseError> {
-    let layout = TrainLayout::from_rig(rig)?;
-    let (pic, track) = recording_picture(rig, &layout, rec)?;
-    let fs = rec.sample_rate_hz;
-    for ch in &pic.channels {
-        if !cal.channels.iter().any(|c| &c.channel == ch) || !cal.baseline.iter().any(|b| &b.channel == ch) {
-            return Err(DiagnoseError::Input(format!(
-                "channel `{ch}` has no calibration or baseline (the calibration was fitted on {})",
-                cal.fitted_on
-            )));
-        }
-    }
-    progress(&format!(
-        "tracked the input at {:.3} Hz; simulating the updated model",
-        track.input_hz
-    ));
-    let healthy = model_picture(rig, &layout, track.input_hz, fs)?;
-    let mesh_fit_db = error_with(&layout, &pic, &healthy, &cal.channels, Blocks::Whole).sqrt();
-    let excess = locate_against_baseline(&layout, &pic, &cal.baseline, Blocks::Whole);
-    let located: Vec<ShaftExcess> = excess
-        .iter()
-        .filter(|e| e.excess_db >= e.tolerance_db && e.z >= LOCATE_Z)
-        .cloned()
-        .collect();
-    let healthy_levels = model_levels(&layout, &healthy, cal);
-    let mut jobs = Vec::new();
-    for sh in &layout.shafts {
-        if !all_candidates && !located.iter().any(|e| e.shaft == sh.link) {
-            continue;
-        }
-        for (gear, _) in &sh.gears {
-            let module = rig
-                .gears()
-                .iter()
-                .find(|g| &g.spec.name == gear)
-                .map_or(0.0, |g| g.spec.module_m);
-            for m in BREAKAGE_MODULES {
-                jobs.push((sh.link.clone(), gear.clone(), m * module));
-            }
-        }
-    }
-    progress(&format!(
-        "{} shaft level(s) located; fitting {} broken-tooth models",
-        located.len(),
-        jobs.len()
-    ));
-    let deltas: Vec<Result<BreakageRun, DiagnoseError>> = jobs
-        .par_iter()
-        .map(|(shaft, gear, h)| {
-            let mut r = rig.clone();
-            break_tooth(&mut r, gear, *h);
-            let m = model_picture(&r, &layout, track.input_hz, fs)?;
-            let lv = model_levels(&layout, &m, cal);
-            let delta = lv
-                .iter()
-                .zip(&healthy_levels)
-                .map(|(a, b)| {
-                    (
-                        a.0.clone(),
-                        a.1.clone(),
-                        10f64.powf(a.2 / 10.0) - 10f64.powf(b.2 / 10.0),
-                    )
-                })
-                .collect();
-            Ok((shaft.clone(), gear.clone(), *h, delta))
-        })
-        .collect();
-    let chi = |d: &[(String, String, f64)], b: Blocks| level_chi2(&layout, &pic, cal, d, b);
-    let (a0, b0) = (chi(&[], Blocks::A), chi(&[], Blocks::B));
-    let mut candidates: Vec<(BreakageCandidate, ShaftValues)> = Vec::new();
-    let mut sensitivity = Vec::new();
-    for d in deltas {
-        let (shaft, gear, h, delta) = d?;
-        let predicted = shifted(&cal.baseline, &delta);
-        if let Some((b, p)) = cal
-            .baseline
-            .iter()
-            .zip(&predicted)
-            .filter(|(b, _)| b.shaft == shaft)
-            .max_by(|x, y| (x.1.level_db - x.0.level_db).total_cmp(&(y.1.level_db - y.0.level_db)))
-        {
-            sensitivity.push(Sensitivity {
-                gear: gear.clone(),
-                shaft: shaft.clone(),
-                height_lost_m: h,
-                channel: b.channel.clone(),
-                excess_db: p.level_db - b.level_db,
-                tolerance_db: LOCATE_EXCESS_DB.max(2.0 * b.spread_db),
-            });
-        }
-        let a1 = chi(&delta, Blocks::A);
-        let better = candidates
-            .iter()
-            .position(|(c, _)| c.gear == gear)
-            .map(|i| (i, a1 < candidates[i].0.fit_chi2[1]));
-        let cand = BreakageCandidate {
-            gear: gear.clone(),
-            shaft,
-            height_lost_m: h,
-            fit_chi2: [a0, a1],
-            held_out_chi2: [b0, chi(&delta, Blocks::B)],
-        };
-        match better {
-            None => candidates.push((cand, delta)),
-            Some((i, true)) => candidates[i] = (cand, delta),
-            Some((_, false)) => {}
-        }
-    }
-    candidates.sort_by(|a, b| b.0.held_out_gain().total_cmp(&a.0.held_out_gain()));
-    let findings: Vec<(BreakageCandidate, f64)> = candidates
-        .iter()
-        .filter(|(c, _)| c.held_out_gain() >= super::KEEP_GAIN)
-        .take(1)
-        .map(|(c, _)| (c.clone(), c.held_out_gain() / (c.held_out_gain() + super::KEEP_GAIN)))
-        .collect();
-    let rms = |v: &[ShaftExcess]| (v.iter().map(|e| e.excess_db.powi(2)).sum::<f64>() / v.len().max(1) as f64).sqrt();
-    let final_delta = findings
-        .first()
-        .and_then(|(f, _)| candidates.iter().find(|(c, _)| c == f))
-        .map(|(_, d)| d.clone())
-        .unwrap_or_default();
-    let after = locate_against_baseline(&layout, &pic, &shifted(&cal.baseline, &final_delta), Blocks::Whole);
-    progress("simulating the before and after signals");
-    let n = rec.len();
-    let before_sig = calibrated_run(rig, cal, track.input_hz, n, fs)?;
-    let after_sig = match findings.first() {
-        Some((f, _)) => {
-            let mut r = rig.clone();
-            break_tooth(&mut r, &f.gear, f.height_lost_m);
-            calibrated_run(&r, cal, track.input_hz, n, fs)?
-        }
-        None => before_sig.clone(),
-    };
-    Ok(TrainDiagnosis {
-        level_fit_db: [rms(&excess), rms(&after)],
-        layout,
-        track,
-        excess,
-        located,
-        candidates: candidates.into_iter().map(|(c, _)| c).collect(),
-        sensitivity,
-        findings,
-        mesh_fit_db,
-        signals: [before_sig, after_sig],
-    })
-}
-
-/// Breaks tooth 0 of gear `gear` by `height_lost_m` from the tip, over the whole face.
-pub fn break_tooth(rig: &mut Rig, gear: &str, height_lost_m: f64) {
-    let broken = crate::gear::BrokenTooth {
-        height_lost_m,
-        face_span: [0.0, 1.0],
-    };
-    for m in &mut rig.meshes {
-        if m.spec.pinion.name == gear {
-            m.spec.pinion_faults.broken.push((0, broken.clone()));
-        }
-        if m.spec.gear.name == gear {
-            m.spec.gear_faults.broken.push((0, broken.clone()));
-        }
-    }
-    for g in &mut rig.gears {
-        if g.spec.name == gear {
-            g.faults.broken.push((0, broken.clone()));
-        }
-    }
 }
