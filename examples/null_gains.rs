@@ -4,21 +4,23 @@
 //! drift), each diagnosed by lumped6 with every fittable candidate fitted in
 //! the first round (`DiagnoseOptions::all_candidates`); prints, per
 //! candidate kind, the largest held-out gain over the controls, beside the
-//! keep thresholds it must stay under.
+//! keep thresholds it must stay under. FIRST (default 0) numbers the first
+//! control: its noise seed and drift, so that later runs add new controls.
 //!
 //! ```text
-//! cargo run --release --no-default-features --example null_gains -- [N] [DURATION_S]
+//! cargo run --release --no-default-features --example null_gains -- [N] [DURATION_S] [FIRST]
 //! ```
 
 use std::collections::BTreeMap;
 
 use geartwin::diagnose::concealed::{clean_run, recording, Case};
-use geartwin::diagnose::{diagnose, DiagnoseOptions, KEEP_GAIN, KEEP_GAIN_MESH_ONLY};
+use geartwin::diagnose::{diagnose, DiagnoseOptions, KEEP_GAIN, KEEP_GAIN_LOCALISED, KEEP_GAIN_MESH_ONLY};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().map(|a| a.parse()).transpose()?.unwrap_or(6);
     let duration: f64 = args.next().map(|a| a.parse()).transpose()?.unwrap_or(4.0);
+    let first: usize = args.next().map(|a| a.parse()).transpose()?.unwrap_or(0);
     let rig18 = geartwin::scene::load(std::path::Path::new("assets/recordings/rig_a_lumped18.urdf"))?;
     let rig6 = geartwin::scene::load(std::path::Path::new("scenes/rig_a.urdf"))?;
     let fs = 25_600.0;
@@ -27,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ..DiagnoseOptions::default()
     };
     let mut worst: BTreeMap<&'static str, f64> = BTreeMap::new();
-    for i in 0..n {
+    for i in first..first + n {
         // Noise 10–20 % of the acc_y RMS; drifts of a few tenths of a percent
         // over the record, different in sign and shape from one control to the next.
         let s = i as f64;
@@ -54,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             line.join(", ")
         );
     }
-    println!("largest held-out gain over {n} controls (keep thresholds: {KEEP_GAIN} local, {KEEP_GAIN_MESH_ONLY} mesh-only):");
+    println!("largest held-out gain over {n} controls (keep thresholds: {KEEP_GAIN_LOCALISED} localised tooth faults, {KEEP_GAIN} run-out and unbalance, {KEEP_GAIN_MESH_ONLY} mesh-only):");
     for (kind, g) in &worst {
         println!("  {kind}: {g:.2}");
     }

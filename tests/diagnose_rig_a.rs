@@ -347,6 +347,8 @@ fn concealed_cases_are_diagnosed() {
         "breakage_pinion",
         "housing",
         "unbalance_pinion",
+        "crack_gear",
+        "friction",
     ];
     let mut failures = Vec::new();
     println!("| case | true | found first | parameter error | fit before -> after | s |");
@@ -377,12 +379,22 @@ fn concealed_cases_are_diagnosed() {
             } else {
                 truth.join("; ")
             },
-            first.map_or("none".into(), |f| format!(
-                "{} {} ({:.2})",
-                f.effect.name(),
-                serde_json::Value::Object(f.effect.parameters()),
-                f.confidence
-            )),
+            if d.findings.is_empty() {
+                "none".to_string()
+            } else {
+                d.findings
+                    .iter()
+                    .map(|f| {
+                        format!(
+                            "{} {} ({:.2})",
+                            f.effect.name(),
+                            serde_json::Value::Object(f.effect.parameters()),
+                            f.confidence
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            },
             match (err, tied) {
                 (Some(e), _) => format!("{:+.0} %", e * 100.0),
                 (None, Some(e)) => format!("tied rival {:+.0} %", e * 100.0),

@@ -66,6 +66,16 @@ impl CandidateKind {
         )
     }
 
+    /// Whether the effect is a localised tooth fault (crack, pit, breakage):
+    /// one tooth of one gear, seen once a turn of its shaft, in sidebands that
+    /// no healthy model of the rig holds, however faithful.
+    pub fn localised(self) -> bool {
+        matches!(
+            self,
+            CandidateKind::Crack(_) | CandidateKind::Pitting(_) | CandidateKind::Breakage(_)
+        )
+    }
+
     /// The catalogue name.
     pub fn name(self) -> &'static str {
         match self {
@@ -360,7 +370,7 @@ pub fn fit_candidate(
                 k_n_per_m: k,
             })
         }
-        CandidateKind::Friction => golden_log(ev, 0.005, 0.3, 7, |mu| Effect::ToothFriction { coefficient: mu }),
+        CandidateKind::Friction => friction(ev),
         CandidateKind::Housing => housing(ev, base),
     }
 }
@@ -478,6 +488,36 @@ fn localised(
 /// one run at the vertex of the parabola through the best three points (the
 /// golden bracket alone leaves ±0.618^(runs−2) of the log range, ±4 % in k
 /// for support stiffness; J is smooth in ln p near its minimum).
+/// Tooth friction μ in [0.005, 0.3], fitted with the acquisition delay.
+///
+/// Friction and the delay are confounded as the housing and the delay are
+/// ([`housing`]): the friction force's reversal at the pitch point turns the
+/// mesh lines of `acc_y` about as a delay does, so the delay calibrated on
+/// the frictionless nominal model absorbs part of the friction's phase. On a
+/// noise-free 4 s lumped6 recording at μ = 0.05 (diagnosed by lumped6 itself),
+/// the calibration took 4.8e-5 s (1.24 samples, against the half sample the
+/// tacho's quantisation gives) and μ was fitted at 0.0275, with a spurious
+/// gear support of 1.2e7 N/m after it; at the half-sample delay J_A is least
+/// at μ = 0.050. Each μ's run is judged at its best delay (within the
+/// calibration's bound, on the order lines: no extra runs); the last run is
+/// at the best pair.
+fn friction(ev: &Evaluator) -> Result<Evaluated, DiagnoseError> {
+    let bound = super::calibrate::delay_bound_s(ev);
+    let tau0 = ev.base.delay_s;
+    let range = [-bound - tau0, bound - tau0];
+    let step = 0.25 / ev.sample_rate_hz;
+    let make = |mu: f64| Effect::ToothFriction { coefficient: mu };
+    let at_best_delay = |e: &Evaluated| -> (f64, f64) {
+        let d = super::calibrate::fit_delay_between(ev.rec, &e.sync, range, step);
+        (delayed_objective(ev.rec, &e.sync, Half::A, d).0, d)
+    };
+    // Ten runs close the bracket to ±4 % of μ (seven left ±18 %: the
+    // noise-free recording's μ came out 0.040).
+    let (mu, run) = golden_log_by(ev, 0.005, 0.3, 10, make, |e| at_best_delay(e).0)?;
+    let (_, d) = at_best_delay(&run);
+    ev.run_with(vec![make(mu)], true, Some(tau0 + d))
+}
+
 fn golden_log(
     ev: &Evaluator,
     lo: f64,
@@ -485,27 +525,45 @@ fn golden_log(
     runs: usize,
     make: impl Fn(f64) -> Effect,
 ) -> Result<Evaluated, DiagnoseError> {
+    Ok(golden_log_by(ev, lo, hi, runs, make, |e| e.j[1])?.1)
+}
+
+/// [`golden_log`] with the score of a run given by `score` (J_A for
+/// [`golden_log`]): the best parameter and its run.
+fn golden_log_by(
+    ev: &Evaluator,
+    lo: f64,
+    hi: f64,
+    runs: usize,
+    make: impl Fn(f64) -> Effect,
+    score: impl Fn(&Evaluated) -> f64,
+) -> Result<(f64, Evaluated), DiagnoseError> {
     let g = 0.5 * (5f64.sqrt() - 1.0);
+    let run = |x: f64| -> Result<(Evaluated, f64), DiagnoseError> {
+        let e = ev.run(vec![make(x.exp())])?;
+        let s = score(&e);
+        Ok((e, s))
+    };
     let (mut a, mut b) = (lo.ln(), hi.ln());
     let mut c = b - g * (b - a);
     let mut d = a + g * (b - a);
-    let mut fc = ev.run(vec![make(c.exp())])?;
-    let mut fd = ev.run(vec![make(d.exp())])?;
-    let mut seen: Vec<(f64, f64)> = vec![(c, fc.j[1]), (d, fd.j[1])];
+    let mut fc = run(c)?;
+    let mut fd = run(d)?;
+    let mut seen: Vec<(f64, f64)> = vec![(c, fc.1), (d, fd.1)];
     for _ in 2..runs {
-        if fc.j[1] < fd.j[1] {
+        if fc.1 < fd.1 {
             (b, d, fd) = (d, c, fc);
             c = b - g * (b - a);
-            fc = ev.run(vec![make(c.exp())])?;
-            seen.push((c, fc.j[1]));
+            fc = run(c)?;
+            seen.push((c, fc.1));
         } else {
             (a, c, fc) = (c, d, fd);
             d = a + g * (b - a);
-            fd = ev.run(vec![make(d.exp())])?;
-            seen.push((d, fd.j[1]));
+            fd = run(d)?;
+            seen.push((d, fd.1));
         }
     }
-    let best = if fc.j[1] < fd.j[1] { fc } else { fd };
+    let best = if fc.1 < fd.1 { (c, fc) } else { (d, fd) };
     seen.retain(|p| p.1.is_finite());
     seen.sort_by(|p, q| p.1.total_cmp(&q.1));
     if let [(x0, y0), (x1, y1), (x2, y2), ..] = seen[..] {
@@ -515,14 +573,14 @@ fn golden_log(
         if den.abs() > 1e-300 {
             let v = x1 - 0.5 * num / den;
             if v > a.min(x0.min(x1.min(x2))) && v < b.max(x0.max(x1.max(x2))) && v.is_finite() {
-                let e = ev.run(vec![make(v.exp())])?;
-                if e.j[1] < best.j[1] {
-                    return Ok(e);
+                let e = run(v)?;
+                if e.1 < best.1 .1 {
+                    return Ok((v.exp(), e.0));
                 }
             }
         }
     }
-    Ok(best)
+    Ok((best.0.exp(), best.1 .0))
 }
 
 /// Housing (f, ζ) fitted on the base's order lines together with the
@@ -537,8 +595,15 @@ fn golden_log(
 /// take 0.6–1.0, and the housing fit went to 6.5 kHz, ζ 0.41). The magnitude
 /// of H(f), which no delay has, tells them apart once both are free. The
 /// total delay stays within the calibration's bound ([`super::calibrate::delay_bound_s`]).
+///
+/// The resonance is searched within the compared band only (200 Hz to the
+/// clock's `band_hz`): one above it leaves a smooth rise of the top lines by
+/// which f and ζ cannot be told apart (the FRF update refuses such data for
+/// the same reason), and such a rise is what a model error of the mesh lines
+/// looks like too: on the friction case, searched up to 0.45 f_s, the housing
+/// was kept beside the friction at 11.45 kHz, ζ 0.56.
 fn housing(ev: &Evaluator, base: &Evaluated) -> Result<Evaluated, DiagnoseError> {
-    let nyq = 0.45 * ev.sample_rate_hz;
+    let top_hz = ev.clock.band_hz;
     let bound = super::calibrate::delay_bound_s(ev);
     let tau0 = ev.base.delay_s;
     // Relative delays searched, s: the whole calibration range, on a grid of
@@ -573,7 +638,7 @@ fn housing(ev: &Evaluator, base: &Evaluated) -> Result<Evaluated, DiagnoseError>
     let mut best = (f64::INFINITY, 1000.0, 0.05, 0.0);
     let zetas = [0.01, 0.02, 0.035, 0.05, 0.08, 0.12, 0.2, 0.35];
     for i in 0..=60 {
-        let f = 200.0 * (nyq / 200.0).powf(i as f64 / 60.0);
+        let f = 200.0 * (top_hz / 200.0).powf(i as f64 / 60.0);
         for &z in &zetas {
             let (j, d) = score(f, z);
             if j < best.0 {
@@ -587,7 +652,7 @@ fn housing(ev: &Evaluator, base: &Evaluated) -> Result<Evaluated, DiagnoseError>
         let f = f0 * 1.006f64.powi(i);
         for m in -6..=6 {
             let z = z0 * 1.08f64.powi(m);
-            if f < nyq {
+            if f <= top_hz {
                 let (j, d) = score(f, z);
                 if j < best.0 {
                     best = (j, f, z, d);

@@ -14,13 +14,14 @@
 //! 4. **calibrate** ([`calibrate`]): the mesh stiffness scale and mesh damping
 //!    ratio within stated bounds, kept only if the held-out half improves;
 //! 5. **hypothesise**: the catalogue effects ([`effects`]) whose signatures
-//!    match the located families (every fittable one when nothing is
-//!    located in the first round);
+//!    match the located families (while nothing is located, every fittable
+//!    one);
 //! 6. **fit** ([`fit`]; a tooth breakage in [`breakage`]): each candidate's
 //!    parameters on half A of the revolutions, candidates in parallel (rayon);
 //! 7. **select**: the candidate that lowers the objective most on the held-out
-//!    half B is kept if that gain exceeds [`KEEP_GAIN`]; then again for a
-//!    second and third effect over the updated model;
+//!    half B is kept if that gain exceeds its class's bar ([`keep_gain`]:
+//!    [`KEEP_GAIN_MESH_ONLY`], [`KEEP_GAIN`], [`KEEP_GAIN_LOCALISED`]); then
+//!    again for a second and third effect over the updated model;
 //! 8. **report** ([`report`]).
 
 pub mod breakage;
@@ -91,10 +92,42 @@ pub const KEEP_GAIN_MESH_ONLY: f64 = 70.0;
 /// mesh stiffness and damping calibration.
 pub const KEEP_GAIN: f64 = 25.0;
 
+/// Held-out gain a localised tooth fault (crack, pit, breakage of one tooth)
+/// must bring to be kept: 5.
+///
+/// Its signature is the once-a-turn modulation of one tooth, in sidebands no
+/// healthy model holds, however faithful: the diagnosing model's own error,
+/// which sits on the mesh harmonics and the shafts' low orders, is not what
+/// such a candidate can absorb; noise is. Over the 8 controls
+/// (`examples/null_gains`, every candidate fitted) the largest held-out gains
+/// of these candidates were 1.74 (tooth crack), 1.07 (pitting) and negative
+/// (breakage, whose smallest window is no small change): 5 is about three
+/// times the largest, and a p-parameter fit to noise moves J on the held-out
+/// half by −p ± √(2p) (p ≤ 2 here, with the tooth chosen on half A), so 5
+/// stands more than 3 σ above it. The bar for run-out and unbalance stays at
+/// [`KEEP_GAIN`]: they act on the shafts' first orders, where mounting and
+/// the model's support differ from rig to rig.
+pub const KEEP_GAIN_LOCALISED: f64 = 5.0;
+
 /// The held-out gain `kind` must bring; a finding's confidence is
 /// g / (g + that gain), one half at the threshold, so the controls' largest
-/// candidate gains map to at most 0.33.
+/// candidate gains map to at most 0.26 (1.74 against 5).
 pub fn keep_gain(kind: CandidateKind) -> f64 {
+    if kind.mesh_only() {
+        KEEP_GAIN_MESH_ONLY
+    } else if kind.localised() {
+        KEEP_GAIN_LOCALISED
+    } else {
+        KEEP_GAIN
+    }
+}
+
+/// The scale a candidate's held-out gain is ranked on within a round: the
+/// mesh-only effects' gains discounted by [`KEEP_GAIN_MESH_ONLY`] /
+/// [`KEEP_GAIN`] for the model error they can absorb, every other effect's
+/// taken as it is (a localised fault's lower bar decides whether it is kept,
+/// not whether it outranks a run-out that explains more).
+fn rank_scale(kind: CandidateKind) -> f64 {
     if kind.mesh_only() {
         KEEP_GAIN_MESH_ONLY
     } else {
@@ -431,19 +464,31 @@ pub fn diagnose(
     let mut kept: Vec<Effect> = Vec::new();
     let mut tried: Vec<CandidateScore> = Vec::new();
     let mut stiffness_open = opts.calibrate;
+    // Whether every round so far located nothing; and then the candidates
+    // that lowered J on the held-out half in the first round, the only ones
+    // a later such round refits (the effects add nearly independently: the
+    // two-effect case's crack gains 16.5 before and 16.6 after the run-out
+    // is kept; a candidate of no gain in the first round has none to show).
+    let mut blind = true;
+    let mut promising: Option<Vec<CandidateKind>> = None;
     // One round more than effects: the one where stiffness and damping are taken.
     for round in 0..=MAX_EFFECTS {
         if findings.len() == MAX_EFFECTS {
             break;
         }
         let located = locate::locate(rec_sync, &base.sync);
-        // Nothing located in the first round: the effect, if any, is below
-        // every family's bar (concealed), so every fittable candidate is
-        // fitted and the held-out gain alone decides. The controls' largest
+        blind &= located.is_empty();
+        // Nothing located (in this round and every one before): the effects,
+        // if any, are below every family's bar (concealed), so every fittable
+        // candidate not yet kept is fitted and the held-out gain alone
+        // decides, in this round as in the first. The controls' largest
         // held-out gain over every candidate is 1.74 (8 controls,
         // `examples/null_gains`), far below the keep bars.
-        let candidates = if (opts.all_candidates || located.is_empty()) && round == 0 {
+        let candidates = if (opts.all_candidates && round == 0) || blind {
             every_candidate()
+                .into_iter()
+                .filter(|(k, _)| !is_kept(*k, &kept) && promising.as_ref().is_none_or(|p| p.contains(k)))
+                .collect()
         } else {
             hypothesise(&located, &kept, rec)
         };
@@ -482,13 +527,18 @@ pub fn diagnose(
         );
         lap(&format!("round {}", round + 1));
         let mut best: Option<(f64, String, Evaluated, CandidateKind, Evaluated)> = None;
-        // Every candidate of the round that lowered J_A: (held-out gain, effect).
-        let mut rivals: Vec<(f64, Effect)> = Vec::new();
+        // Every candidate of the round that lowered J_A: (held-out gain, effect, kind).
+        let mut rivals: Vec<(f64, Effect, CandidateKind)> = Vec::new();
+        let first_blind = blind && promising.is_none();
+        let mut gained: Vec<CandidateKind> = Vec::new();
         for (kind, evidence, r) in fitted {
             let (e, on_fit_half) = r?;
             let gain = base.j[2] - e.j[2];
+            if gain > 0.0 {
+                gained.push(kind);
+            }
             if let (true, Some(eff)) = (e.j[1] < base.j[1], e.effects.last()) {
-                rivals.push((gain, eff.clone()));
+                rivals.push((gain, eff.clone(), kind));
             }
             tried.push(CandidateScore {
                 round: round + 1,
@@ -497,11 +547,16 @@ pub fn diagnose(
                 fit_gain: base.j[1] - e.j[1],
                 held_out_gain: gain,
             });
-            // Ranked by the held-out gain over its own threshold.
-            let margin = gain / keep_gain(kind);
-            if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| margin > b.0 / keep_gain(b.3)) {
+            // Of the candidates that pass their bar, the one of largest
+            // ranked gain ([`rank_scale`]); else the best of the rest, for
+            // the report.
+            let score = |g: f64, k: CandidateKind| ((g > keep_gain(k)) as u8, g / rank_scale(k));
+            if e.j[1] < base.j[1] && best.as_ref().is_none_or(|b| score(gain, kind) > score(b.0, b.3)) {
                 best = Some((gain, evidence, e, kind, on_fit_half));
             }
+        }
+        if first_blind {
+            promising = Some(gained);
         }
         if let Some(r) = recalibrated {
             let (spec, cal, run) = r?;
@@ -532,7 +587,7 @@ pub fn diagnose(
             break;
         };
         let Some(effect) = e.effects.last().cloned() else { break };
-        let alternatives = tied_rivals(&effect, gain, keep_gain(kind), &rivals);
+        let alternatives = tied_rivals(&effect, kind, gain, &rivals);
         findings.push(Finding {
             effect: effect.clone(),
             confidence: gain / (gain + keep_gain(kind)),
@@ -564,6 +619,13 @@ pub fn diagnose(
             delay_s: None,
             ..e
         };
+    }
+    // A rival that was kept itself, in a later round, is a finding of its own.
+    let found: Vec<(&'static str, Option<Shaft>)> =
+        findings.iter().map(|f| (f.effect.name(), f.effect.shaft())).collect();
+    for f in &mut findings {
+        f.alternatives
+            .retain(|a| !found.contains(&(a.effect.name(), a.effect.shaft())));
     }
     findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
     progress("simulating the calibrated nominal and the updated model");
@@ -624,21 +686,34 @@ fn every_candidate() -> Vec<(CandidateKind, String)> {
 }
 
 /// The catalogue effects whose signatures match the located families, with the evidence.
-/// The rivals of a kept `effect` (held-out gain `gain`, keep threshold `keep`)
-/// among a round's candidates, best first: the other catalogue effects (or the
-/// same effect on the other shaft) whose held-out gain comes within `keep` of
-/// it. The data cannot tell such a rival from the finding at the level the
+/// The rivals of a kept `effect` (of candidate `kind`, held-out gain `gain`)
+/// among a round's candidates, best first: the other catalogue effects of its
+/// class (or the same effect on the other shaft) whose held-out gain comes
+/// within the class's keep bar of it; the classes are the mesh-only effects,
+/// the localised tooth faults and the shaft-order effects (run-out and
+/// unbalance). An effect of another class is judged in its own right in the
+/// next round (the two-effect case's gear crack, within 25 of the pinion
+/// run-out in the first round, is kept in the second). The data cannot tell such a rival from the finding at the level the
 /// keep rule demands of any effect against noise, so the report names it
 /// beside the finding. (A gear run-out and a mass unbalance of the same shaft
 /// are the common pair: below the support's resonance the unbalance moves the
 /// shaft's centre on an orbit of about F/k, which the mesh sees as a run-out
 /// of that size; only the orbit's component across the line of action and the
 /// ω² growth with speed tell them apart.)
-fn tied_rivals(effect: &Effect, gain: f64, keep: f64, rivals: &[(f64, Effect)]) -> Vec<Alternative> {
+fn tied_rivals(
+    effect: &Effect,
+    kind: CandidateKind,
+    gain: f64,
+    rivals: &[(f64, Effect, CandidateKind)],
+) -> Vec<Alternative> {
+    let class = |k: CandidateKind| (k.mesh_only(), k.localised());
+    let keep = keep_gain(kind);
     let mut out: Vec<Alternative> = rivals
         .iter()
-        .filter(|(g, r)| (r.name() != effect.name() || r.shaft() != effect.shaft()) && gain - g < keep)
-        .map(|(g, r)| Alternative {
+        .filter(|(g, r, k)| {
+            (r.name() != effect.name() || r.shaft() != effect.shaft()) && class(*k) == class(kind) && gain - g < keep
+        })
+        .map(|(g, r, _)| Alternative {
             effect: r.clone(),
             held_out_gain: *g,
         })
@@ -647,23 +722,27 @@ fn tied_rivals(effect: &Effect, gain: f64, keep: f64, rivals: &[(f64, Effect)]) 
     out
 }
 
+/// Whether candidate `k` is already among the `kept` effects (the same effect on the same shaft).
+fn is_kept(k: CandidateKind, kept: &[Effect]) -> bool {
+    kept.iter().any(|e| {
+        e.name() == k.name()
+            && match k {
+                CandidateKind::Housing | CandidateKind::Friction => true,
+                CandidateKind::Eccentricity(s)
+                | CandidateKind::Unbalance(s)
+                | CandidateKind::Crack(s)
+                | CandidateKind::Pitting(s)
+                | CandidateKind::Breakage(s)
+                | CandidateKind::Support(s)
+                | CandidateKind::Profile(s) => e.shaft() == Some(s),
+            }
+    })
+}
+
 fn hypothesise(located: &[Mismatch], kept: &[Effect], rec: &Recording) -> Vec<(CandidateKind, String)> {
     let mut out: Vec<(CandidateKind, String)> = Vec::new();
     let mut add = |k: CandidateKind, why: &[&Mismatch]| {
-        let taken = kept.iter().any(|e| {
-            e.name() == k.name()
-                && match k {
-                    CandidateKind::Housing | CandidateKind::Friction => true,
-                    CandidateKind::Eccentricity(s)
-                    | CandidateKind::Unbalance(s)
-                    | CandidateKind::Crack(s)
-                    | CandidateKind::Pitting(s)
-                    | CandidateKind::Breakage(s)
-                    | CandidateKind::Support(s)
-                    | CandidateKind::Profile(s) => e.shaft() == Some(s),
-                }
-        });
-        if !taken && !why.is_empty() && !out.iter().any(|o| o.0 == k) {
+        if !is_kept(k, kept) && !why.is_empty() && !out.iter().any(|o| o.0 == k) {
             let text = why.iter().map(|m| locate::describe(m)).collect::<Vec<_>>().join("; ");
             out.push((k, text));
         }
