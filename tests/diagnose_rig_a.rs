@@ -198,6 +198,24 @@ fn bad_inputs_give_errors_that_name_the_file() {
     geartwin::record::write(&renamed, &path).unwrap();
     let err = failure(&path, "bad3");
     assert!(err.contains("other_channels.csv") && err.contains("probes"), "{err}");
+
+    // An accelerometer in volts (no sensitivity applied): not comparable with
+    // the model's m/s², and said so with the channel's name.
+    let mut volts = geartwin::record::Recording::new(rec.sample_rate_hz, rec.operating_point.clone()).unwrap();
+    for c in &rec.channels {
+        let mut meta = c.meta.clone();
+        if c.name == "acc_y" {
+            meta.unit = Some("V".into());
+        }
+        volts.push_channel(c.name.clone(), meta, c.samples.clone()).unwrap();
+    }
+    let path = tmp("in_volts.csv");
+    geartwin::record::write(&volts, &path).unwrap();
+    let err = failure(&path, "bad4");
+    assert!(
+        err.contains("in_volts.csv") && err.contains("acc_y") && err.contains("m/s^2"),
+        "{err}"
+    );
 }
 
 /// Regression (breakage_pinion was fitted as a 2.23 mm crack): a chipped tip

@@ -351,6 +351,54 @@ pub fn scene_channels(rig: &Rig, rec: &Recording) -> Result<Vec<(String, Vec<f64
     Ok(out)
 }
 
+/// Metres per second squared in one `unit` of acceleration as a sidecar
+/// writes it (none: the m/s² of `../shared/rigs/rig_a.md`); None for a unit
+/// that is not an acceleration geartwin knows. g is the standard 9.80665 m/s²
+/// (ISO 80000-3).
+pub fn acceleration_unit_si(unit: Option<&str>) -> Option<f64> {
+    let u: String = unit.unwrap_or("m/s^2").chars().filter(|c| !c.is_whitespace()).collect();
+    match u.as_str() {
+        "m/s^2" | "m/s²" | "m/s2" | "ms^-2" | "m·s^-2" | "m*s^-2" => Some(1.0),
+        "mm/s^2" | "mm/s²" | "mm/s2" => Some(1e-3),
+        "g" | "gn" | "g0" | "g_n" => Some(9.80665),
+        "mg" => Some(9.80665e-3),
+        _ => None,
+    }
+}
+
+/// The compared channels in m/s², the model's unit: each acceleration
+/// channel converted from its sidecar unit; an error naming the channel for a
+/// unit that cannot be converted (the pair models compare absolute levels;
+/// a gear train's recordings of unknown unit go through `update`'s fitted
+/// per-channel gains instead).
+fn in_si(channels: Vec<(String, Vec<f64>)>, rec: &Recording) -> Result<Vec<(String, Vec<f64>)>, DiagnoseError> {
+    channels
+        .into_iter()
+        .map(|(name, samples)| {
+            let meta = rec.channel(&name).map(|c| &c.meta);
+            let quantity = meta.and_then(|m| m.quantity.as_deref()).unwrap_or("acceleration");
+            let unit = meta.and_then(|m| m.unit.as_deref());
+            if quantity != "acceleration" {
+                return Err(DiagnoseError::Input(format!(
+                    "channel `{name}` measures {quantity}: the model's probes give acceleration (m/s^2)"
+                )));
+            }
+            let factor = acceleration_unit_si(unit).ok_or_else(|| {
+                DiagnoseError::Input(format!(
+                    "channel `{name}` has unit `{}`: expected an acceleration in m/s^2, mm/s^2, g or mg",
+                    unit.unwrap_or("")
+                ))
+            })?;
+            let samples = if factor == 1.0 {
+                samples
+            } else {
+                samples.into_iter().map(|v| v * factor).collect()
+            };
+            Ok((name, samples))
+        })
+        .collect()
+}
+
 /// Step 1 (align): the tacho's speed profile, the nominal model on it at the
 /// recording's torque, and the recording's synchronous picture.
 pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Aligned, DiagnoseError> {
@@ -402,7 +450,7 @@ pub fn align(rig: &Rig, rec: &Recording, opts: &DiagnoseOptions) -> Result<Align
         angle_at_zero_rad: phi0_model,
         drift,
     };
-    let channels = scene_channels(rig, rec)?;
+    let channels = in_si(scene_channels(rig, rec)?, rec)?;
     let rec_sync = clock.analyse(&channels)?;
     Ok(Aligned {
         nominal,
@@ -777,4 +825,21 @@ fn hypothesise(located: &[Mismatch], kept: &[Effect], rec: &Recording) -> Vec<(C
         .collect();
     add(CandidateKind::Friction, &across);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::acceleration_unit_si;
+
+    /// g is 9.80665 m/s² exactly (ISO 80000-3); no unit is the rig sheet's m/s².
+    #[test]
+    fn acceleration_units_convert_to_si() {
+        assert_eq!(acceleration_unit_si(None), Some(1.0));
+        assert_eq!(acceleration_unit_si(Some("m/s^2")), Some(1.0));
+        assert_eq!(acceleration_unit_si(Some("m/s²")), Some(1.0));
+        assert_eq!(acceleration_unit_si(Some("g")), Some(9.80665));
+        assert_eq!(acceleration_unit_si(Some("mm/s^2")), Some(1e-3));
+        assert_eq!(acceleration_unit_si(Some("unknown")), None);
+        assert_eq!(acceleration_unit_si(Some("m/s")), None);
+    }
 }

@@ -116,15 +116,20 @@ pub fn finding_sentence(f: &Finding) -> String {
 
 /// A model's signals in the recording's columns (time, then the recording's
 /// channels in order; those the model lacks are left out).
+/// The model's signals in the recording's columns and units (the model's
+/// m/s² turned back into each channel's unit: a recording in g gets its
+/// before and after in g).
 fn csv(rec: &Recording, sim: &SimSignals) -> String {
-    let mut cols: Vec<(&str, &[f64])> = Vec::new();
+    let mut owned: Vec<(&str, Vec<f64>)> = Vec::new();
     for c in &rec.channels {
         if c.meta.is_tacho() {
-            cols.push((c.name.as_str(), sim.tacho.as_slice()));
+            owned.push((c.name.as_str(), sim.tacho.clone()));
         } else if let Some(x) = sim.channel(&c.name) {
-            cols.push((c.name.as_str(), x));
+            let per = super::acceleration_unit_si(c.meta.unit.as_deref()).unwrap_or(1.0);
+            owned.push((c.name.as_str(), x.iter().map(|v| v / per).collect()));
         }
     }
+    let cols: Vec<(&str, &[f64])> = owned.iter().map(|(n, x)| (*n, x.as_slice())).collect();
     columns_csv(rec, &cols)
 }
 
