@@ -167,6 +167,8 @@ fn bad_inputs_give_errors_that_name_the_file() {
     let missing = tmp("no_such_recording.csv.gz");
     let err = failure(&missing, "bad1");
     assert!(err.contains("no_such_recording"), "{err}");
+    // The I/O cause once, not once per error in the chain.
+    assert_eq!(err.matches("os error").count(), 1, "{err}");
 
     // A recording too short to average: 0.1 s is 3 pinion revolutions.
     let rec = geartwin::record::read(Path::new("assets/recordings/rig_a_control_2s.csv.gz")).unwrap();
