@@ -484,10 +484,6 @@ fn localised(
     Ok(runs.into_iter().min_by(|x, y| x.j[1].total_cmp(&y.j[1])).unwrap_or(e0))
 }
 
-/// Golden-section search of J_A over ln(p) in [lo, hi] with `runs` runs, then
-/// one run at the vertex of the parabola through the best three points (the
-/// golden bracket alone leaves ±0.618^(runs−2) of the log range, ±4 % in k
-/// for support stiffness; J is smooth in ln p near its minimum).
 /// Tooth friction μ in [0.005, 0.3], fitted with the acquisition delay.
 ///
 /// Friction and the delay are confounded as the housing and the delay are
@@ -511,13 +507,16 @@ fn friction(ev: &Evaluator) -> Result<Evaluated, DiagnoseError> {
         let d = super::calibrate::fit_delay_between(ev.rec, &e.sync, range, step);
         (delayed_objective(ev.rec, &e.sync, Half::A, d).0, d)
     };
-    // Ten runs close the bracket to ±4 % of μ (seven left ±18 %: the
-    // noise-free recording's μ came out 0.040).
+    // Ten runs close the bracket to ±4 % of μ (seven left ±18 %).
     let (mu, run) = golden_log_by(ev, 0.005, 0.3, 10, make, |e| at_best_delay(e).0)?;
     let (_, d) = at_best_delay(&run);
     ev.run_with(vec![make(mu)], true, Some(tau0 + d))
 }
 
+/// Golden-section search of J_A over ln(p) in [lo, hi] with `runs` runs, then
+/// one run at the vertex of the parabola through the best three points (the
+/// golden bracket alone leaves ±0.618^(runs−2) of the log range, ±4 % in k
+/// for support stiffness; J is smooth in ln p near its minimum).
 fn golden_log(
     ev: &Evaluator,
     lo: f64,

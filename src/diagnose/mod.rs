@@ -98,11 +98,12 @@ pub const KEEP_GAIN: f64 = 25.0;
 /// Its signature is the once-a-turn modulation of one tooth, in sidebands no
 /// healthy model holds, however faithful: the diagnosing model's own error,
 /// which sits on the mesh harmonics and the shafts' low orders, is not what
-/// such a candidate can absorb; noise is. Over the 8 controls
-/// (`examples/null_gains`, every candidate fitted) the largest held-out gains
-/// of these candidates were 1.74 (tooth crack), 1.07 (pitting) and negative
-/// (breakage, whose smallest window is no small change): 5 is about three
-/// times the largest, and a p-parameter fit to noise moves J on the held-out
+/// such a candidate can absorb; noise is. Over 16 controls
+/// (`examples/null_gains`, every candidate fitted: 8, then 8 more from index
+/// 6) the largest held-out gains of these candidates were 1.74 (tooth crack;
+/// 0.32 in the second eight), 1.07 (pitting; 0.71) and negative (breakage,
+/// whose smallest window is no small change): 5 is about three times the
+/// largest, and a p-parameter fit to noise moves J on the held-out
 /// half by −p ± √(2p) (p ≤ 2 here, with the tooth chosen on half A), so 5
 /// stands more than 3 σ above it. The bar for run-out and unbalance stays at
 /// [`KEEP_GAIN`]: they act on the shafts' first orders, where mounting and
