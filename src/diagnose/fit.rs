@@ -498,19 +498,24 @@ fn localised(
 /// calibration's bound, on the order lines: no extra runs); the last run is
 /// at the best pair.
 fn friction(ev: &Evaluator) -> Result<Evaluated, DiagnoseError> {
+    let make = |mu: f64| Effect::ToothFriction { coefficient: mu };
+    // Ten runs close the bracket to ±4 % of μ (seven left ±18 %).
+    let (mu, run) = golden_log_by(ev, 0.005, 0.3, 10, make, |e| at_best_delay(ev, &e.sync).0)?;
+    let (_, d) = at_best_delay(ev, &run.sync);
+    ev.run_with(vec![make(mu)], true, Some(ev.base.delay_s + d))
+}
+
+/// (J_A, relative delay) of the model picture `s` (run at the base's delay)
+/// at its best acquisition delay: the delay relative to the base's, searched
+/// over the whole calibration range ([`super::calibrate::delay_bound_s`]) on
+/// a grid of a quarter sample (the delay's phase at the top mesh line, 6 kHz,
+/// moves 0.37 rad per quarter sample at 25.6 kHz: finer than J's wells).
+fn at_best_delay(ev: &Evaluator, s: &SyncSpectra) -> (f64, f64) {
     let bound = super::calibrate::delay_bound_s(ev);
     let tau0 = ev.base.delay_s;
     let range = [-bound - tau0, bound - tau0];
-    let step = 0.25 / ev.sample_rate_hz;
-    let make = |mu: f64| Effect::ToothFriction { coefficient: mu };
-    let at_best_delay = |e: &Evaluated| -> (f64, f64) {
-        let d = super::calibrate::fit_delay_between(ev.rec, &e.sync, range, step);
-        (delayed_objective(ev.rec, &e.sync, Half::A, d).0, d)
-    };
-    // Ten runs close the bracket to ±4 % of μ (seven left ±18 %).
-    let (mu, run) = golden_log_by(ev, 0.005, 0.3, 10, make, |e| at_best_delay(e).0)?;
-    let (_, d) = at_best_delay(&run);
-    ev.run_with(vec![make(mu)], true, Some(tau0 + d))
+    let d = super::calibrate::fit_delay_between(ev.rec, s, range, 0.25 / ev.sample_rate_hz);
+    (delayed_objective(ev.rec, s, Half::A, d).0, d)
 }
 
 /// Golden-section search of J_A over ln(p) in [lo, hi] with `runs` runs, then
@@ -603,13 +608,7 @@ fn golden_log_by(
 /// was kept beside the friction at 11.45 kHz, ζ 0.56.
 fn housing(ev: &Evaluator, base: &Evaluated) -> Result<Evaluated, DiagnoseError> {
     let top_hz = ev.clock.band_hz;
-    let bound = super::calibrate::delay_bound_s(ev);
     let tau0 = ev.base.delay_s;
-    // Relative delays searched, s: the whole calibration range, on a grid of
-    // a quarter sample (the delay's phase at the top mesh line, 6 kHz, moves
-    // 0.37 rad per quarter sample at 25.6 kHz: finer than J's wells).
-    let range = [-bound - tau0, bound - tau0];
-    let step = 0.25 / ev.sample_rate_hz;
     let filtered = |h: &HousingSensor| -> SyncSpectra {
         let mut s = base.sync.clone();
         for set in &mut s.sets {
@@ -630,9 +629,7 @@ fn housing(ev: &Evaluator, base: &Evaluated) -> Result<Evaluated, DiagnoseError>
             frequency_hz: f,
             damping_ratio: z,
         };
-        let s = filtered(&h);
-        let d = super::calibrate::fit_delay_between(ev.rec, &s, range, step);
-        (delayed_objective(ev.rec, &s, Half::A, d).0, d)
+        at_best_delay(ev, &filtered(&h))
     };
     let mut best = (f64::INFINITY, 1000.0, 0.05, 0.0);
     let zetas = [0.01, 0.02, 0.035, 0.05, 0.08, 0.12, 0.2, 0.35];

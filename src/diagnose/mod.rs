@@ -354,17 +354,9 @@ pub fn scene_channels(rig: &Rig, rec: &Recording) -> Result<Vec<(String, Vec<f64
 
 /// Metres per second squared in one `unit` of acceleration as a sidecar
 /// writes it (none: the m/s² of `../shared/rigs/rig_a.md`); None for a unit
-/// that is not an acceleration geartwin knows. g is the standard 9.80665 m/s²
-/// (ISO 80000-3).
+/// that is not an acceleration geartwin knows (`scene::units`' table).
 pub fn acceleration_unit_si(unit: Option<&str>) -> Option<f64> {
-    let u: String = unit.unwrap_or("m/s^2").chars().filter(|c| !c.is_whitespace()).collect();
-    match u.as_str() {
-        "m/s^2" | "m/s²" | "m/s2" | "ms^-2" | "m·s^-2" | "m*s^-2" => Some(1.0),
-        "mm/s^2" | "mm/s²" | "mm/s2" => Some(1e-3),
-        "g" | "gn" | "g0" | "g_n" => Some(9.80665),
-        "mg" => Some(9.80665e-3),
-        _ => None,
-    }
+    crate::scene::units::unit_factor(unit.unwrap_or("m/s^2"), crate::scene::units::Dimension::Acceleration).ok()
 }
 
 /// The compared channels in m/s², the model's unit: each acceleration

@@ -40,6 +40,9 @@ pub enum Dimension {
     TorsionalStiffness,
     /// Torsional viscous damping, SI unit N·m·s/rad.
     TorsionalDamping,
+    /// Linear acceleration, SI unit m/s² (a recording's accelerometers; g is
+    /// the standard 9.80665 m/s², ISO 80000-3).
+    Acceleration,
     /// A pure number: no unit allowed.
     Dimensionless,
 }
@@ -61,6 +64,7 @@ impl Dimension {
             Dimension::Inertia => "moment of inertia",
             Dimension::TorsionalStiffness => "torsional stiffness",
             Dimension::TorsionalDamping => "torsional damping",
+            Dimension::Acceleration => "acceleration",
             Dimension::Dimensionless => "dimensionless number",
         }
     }
@@ -101,6 +105,19 @@ impl Dimension {
             Dimension::Inertia => &[("kg*m^2", 1.0), ("kg*mm^2", 1e-6), ("g*cm^2", 1e-7)],
             Dimension::TorsionalStiffness => &[("N*m/rad", 1.0), ("Nm/rad", 1.0), ("kN*m/rad", 1e3)],
             Dimension::TorsionalDamping => &[("N*m*s/rad", 1.0), ("Nms/rad", 1.0), ("Nm*s/rad", 1.0)],
+            Dimension::Acceleration => &[
+                ("m/s^2", 1.0),
+                ("m/s2", 1.0),
+                ("m*s^-2", 1.0),
+                ("ms^-2", 1.0),
+                ("mm/s^2", 1e-3),
+                ("mm/s2", 1e-3),
+                ("g", 9.80665),
+                ("gn", 9.80665),
+                ("g0", 9.80665),
+                ("g_n", 9.80665),
+                ("mg", 9.80665e-3),
+            ],
             Dimension::Dimensionless => &[],
         }
     }
@@ -204,6 +221,21 @@ fn example(dimension: Dimension) -> String {
     }
 }
 
+/// SI units in one `unit` (spelt as a scene or sidecar writes it) of `dimension`.
+pub fn unit_factor(unit: &str, dimension: Dimension) -> Result<f64, UnitError> {
+    let unit = normalise_unit(unit);
+    dimension
+        .units()
+        .iter()
+        .find(|(u, _)| *u == unit)
+        .map(|(_, f)| *f)
+        .ok_or_else(|| UnitError::WrongUnit {
+            unit,
+            dimension,
+            accepted: dimension.accepted(),
+        })
+}
+
 /// Parses a quantity of `dimension` and returns it in SI units.
 pub fn parse_quantity(text: &str, dimension: Dimension) -> Result<f64, UnitError> {
     let (value, rest) = split_number(text).ok_or_else(|| UnitError::NotANumber {
@@ -232,17 +264,7 @@ pub fn parse_quantity(text: &str, dimension: Dimension) -> Result<f64, UnitError
             accepted: dimension.accepted(),
         });
     }
-    let factor = dimension
-        .units()
-        .iter()
-        .find(|(u, _)| *u == unit)
-        .map(|(_, f)| *f)
-        .ok_or_else(|| UnitError::WrongUnit {
-            unit: unit.clone(),
-            dimension,
-            accepted: dimension.accepted(),
-        })?;
-    let si = value * factor;
+    let si = value * unit_factor(&unit, dimension)?;
     if !si.is_finite() {
         return Err(UnitError::NonFinite { text: text.to_string() });
     }
