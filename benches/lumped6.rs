@@ -168,8 +168,14 @@ fn main() -> Result<()> {
     let opts = SimOptions::new(DURATION_S, SAMPLE_RATE_HZ);
 
     let t0 = Instant::now();
-    let m6 = Lumped6::from_rig(&rig, "main", &TvmsOptions::default())?;
+    let mut m6 = Lumped6::from_rig(&rig, "main", &TvmsOptions::default())?;
     let build = t0.elapsed();
+    // The extended contact (the default) costs the corner pairs' lookups and
+    // the kinks where they touch; timed, then switched off for the rest: the
+    // SciPy peer is the seed's model, conjugate contact only.
+    let (sim, med, runs) = time_runs(&m6, &opts, args.runs)?;
+    report("lumped6 extended contact (geartwin Dopri5)", build, &sim, med, &runs);
+    m6.mesh.set_corner_contact(false);
     let (sim, med, runs) = time_runs(&m6, &opts, args.runs)?;
     report("lumped6 (geartwin Dopri5)", build, &sim, med, &runs);
     if let Some(out) = &args.out {

@@ -101,8 +101,10 @@ enum Command {
         /// Also record the mesh force (channel `mesh_force`, N).
         #[arg(long)]
         with_mesh_force: bool,
-        /// Contact model: conjugate flank contact only, no tip-corner contact off the
-        /// line of action (the lumped models' assumption, for like-for-like comparison).
+        /// Conjugate contact on the path of contact only, no tip-corner (extended)
+        /// contact of loaded teeth beyond it: in the contact model none off the line
+        /// of action, in the lumped models no pair outside the path (the seed papers'
+        /// assumption).
         #[arg(long)]
         no_corner_contact: bool,
         /// Lumped6/lumped8: read the mesh at the scene's centre distance (nominal) or at the

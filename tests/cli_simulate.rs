@@ -43,7 +43,8 @@ fn tmp(name: &str) -> PathBuf {
 #[test]
 fn rig_a_recording_reads_back_with_the_sheets_channels() {
     let csv = tmp("rig_a.csv");
-    let out = rig_a_with_dte(&[], &csv);
+    // Conjugate contact only, as the TVMS module's static TE assumes.
+    let out = rig_a_with_dte(&["--no-corner-contact"], &csv);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let rec = geartwin::record::read(&csv).unwrap();
     // Rig A sheet: 25.6 kHz, channels acc_x, acc_y, tacho (+ dte asked for).
@@ -56,7 +57,9 @@ fn rig_a_recording_reads_back_with_the_sheets_channels() {
     assert!((6..=7).contains(&pulses), "{pulses} pulses");
     // Mean DTE = mean static TE under 40 N·m (geartwin tvms: 5.99 µm); the
     // dynamic mean differs from the static one by the TVMS ripple's second-order
-    // effect only, well under 2 %.
+    // effect only, well under 2 %. (With the extended contact, the default, more
+    // pairs share the load and the mean falls to 5.5 µm: tests/contact_rig_a.rs
+    // holds it against the contact model's.)
     let dte = rec.samples("dte").unwrap();
     let mean = dte.iter().sum::<f64>() / dte.len() as f64;
     assert!((mean / 5.989e-6 - 1.0).abs() < 0.02, "mean DTE {mean}");

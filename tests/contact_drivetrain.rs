@@ -35,8 +35,11 @@ fn contact_run(rig: &Rig, corner: bool, opts: &ContactRunOptions) -> (ContactMod
     (model, run)
 }
 
+/// Lumped8 with conjugate contact only, as the contact runs here.
 fn lumped8(rig: &Rig) -> Lumped8 {
-    Lumped8::from_rig(rig, "main", &TvmsOptions::default()).unwrap()
+    let mut l8 = Lumped8::from_rig(rig, "main", &TvmsOptions::default()).unwrap();
+    l8.pair.mesh.set_corner_contact(false);
+    l8
 }
 
 fn mean(x: &[f64]) -> f64 {

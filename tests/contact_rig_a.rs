@@ -146,14 +146,20 @@ fn lumped_run(rig: &Rig, settle_s: f64, duration_s: f64) -> Simulation {
     lumped_run_at(rig, settle_s, duration_s, FS)
 }
 
+/// Lumped6 of `rig` with conjugate contact only (the seed papers' model, and
+/// the contact model's with `corner_contact: false`).
 fn lumped_run_at(rig: &Rig, settle_s: f64, duration_s: f64, fs: f64) -> Simulation {
-    let model = Lumped6::from_rig(rig, "main", &TvmsOptions::default()).unwrap();
+    let mut model = Lumped6::from_rig(rig, "main", &TvmsOptions::default()).unwrap();
+    model.mesh.set_corner_contact(false);
     model_run_at(&model, settle_s, duration_s, fs)
 }
 
-/// Lumped6 of `rig` with the mesh at the operating centre distance.
+/// Lumped6 of `rig` with the mesh at the operating centre distance, conjugate contact only.
 fn operating_lumped6(rig: &Rig) -> Lumped6 {
-    Lumped6::from_rig_with(rig, "main", &TvmsOptions::default(), MeshGeometryChoice::Operating).unwrap()
+    let mut model =
+        Lumped6::from_rig_with(rig, "main", &TvmsOptions::default(), MeshGeometryChoice::Operating).unwrap();
+    model.mesh.set_corner_contact(false);
+    model
 }
 
 fn model_run_at(model: &Lumped6, settle_s: f64, duration_s: f64, fs: f64) -> Simulation {
@@ -186,7 +192,7 @@ fn line(x: &[f64], fs: f64, f_hz: f64) -> f64 {
 }
 
 #[test]
-fn contact_and_lumped_agree_with_conjugate_contact_and_part_by_the_extended_contact() {
+fn contact_and_lumped_agree_with_conjugate_contact_and_with_the_extended_contact() {
     // 0.5 s after 0.1 s of settling (the slowest elastic mode, 1.1 kHz at
     // ζ ≥ 0.5 %, decays in < 30 ms): 345 mesh periods, and 50 periods of the
     // 10 Hz grid on which the stiffness steps fold down from above the model's
@@ -345,6 +351,47 @@ fn contact_and_lumped_agree_with_conjugate_contact_and_part_by_the_extended_cont
     assert!(
         d_f < 0.97 * d_c,
         "extended contact: mean DTE {d_f:e} vs conjugate {d_c:e}"
+    );
+
+    // The lumped model with the extended contact (`lumped::corner_contact`:
+    // the pairs beyond A and E with their corners' rigid gaps, tilted normals
+    // and levers, the overlap to first order about the nominal centres; the
+    // default) against the contact model with it: issue 4's bars, 1 % on the
+    // mean DTE and 10 % on the acc_y mesh harmonics 1–6 (measured within
+    // 0.3 % and −8 %, the sixth, which the extended contact cancels to an
+    // eighth of its conjugate level, the farthest). The corners' tilt is the
+    // contact model's only source of motion across the line of action:
+    // acc_x's RMS, 25 % of acc_y's at 40 N·m, comes out 20 % low (the tilt's
+    // share is first order in it), asserted within 25 %.
+    let mut nominal_ext = Lumped6::from_rig(&rig, "main", &TvmsOptions::default()).unwrap();
+    nominal_ext.mesh.set_corner_contact(true);
+    let lumped_ext = model_run_at(&nominal_ext, 0.1, 0.5, FS);
+    let d_e = dte(&lumped_ext);
+    eprintln!("mean DTE with extended contact: contact {d_f:e}, lumped {d_e:e} m");
+    assert!(
+        (d_e / d_f - 1.0).abs() < 0.01,
+        "mean DTE lumped6 {d_e:e} vs contact {d_f:e} (extended contact)"
+    );
+    let (x_f, x_e) = (acc(&full.simulation), acc(&lumped_ext));
+    for k in 1..=6 {
+        let f = k as f64 * MESH_HZ;
+        let (a_f, a_e) = (line(&x_f, FS, f), line(&x_e, FS, f));
+        eprintln!("extended contact, harmonic {k}: contact {a_f:.3}, lumped {a_e:.3} m/s²");
+        assert!(
+            (a_e / a_f - 1.0).abs() < 0.10,
+            "harmonic {k}: contact {a_f} vs lumped6 {a_e} m/s² (extended contact)"
+        );
+    }
+    let rms = |s: &Simulation| {
+        let x = s.channel("acc_x").unwrap();
+        let m = mean(x);
+        (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / x.len() as f64).sqrt()
+    };
+    let (r_f, r_e) = (rms(&full.simulation), rms(&lumped_ext));
+    eprintln!("acc_x RMS with extended contact: contact {r_f:.3}, lumped {r_e:.3} m/s²");
+    assert!(
+        (r_e / r_f - 1.0).abs() < 0.25,
+        "acc_x RMS contact {r_f} vs lumped {r_e} m/s²"
     );
 }
 

@@ -77,7 +77,9 @@ fn contact_channels(rig: &Rig, corner_contact: bool) -> Channels {
 }
 
 fn lumped_channels(rig: &Rig) -> Channels {
-    let lumped = LumpedTrain::from_rig(rig, &TvmsOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let mut lumped = LumpedTrain::from_rig(rig, &TvmsOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    // Conjugate contact only: the like-for-like reference of the contact model's conjugate runs.
+    lumped.set_corner_contact(false);
     let samples = (DURATION_S * SAMPLE_RATE_HZ) as usize;
     simulate_train_channels(&lumped, rig, samples, SAMPLE_RATE_HZ, SETTLE_S).unwrap()
 }

@@ -62,9 +62,16 @@ fn balanced_friction_keeps_the_nominal_speed() {
 
 #[test]
 fn without_friction_x_stays_at_rest() {
-    let m = rig_a_with_friction(0.0);
+    // Conjugate contact pushes along the line of action only; the extended
+    // contact's tip corners push along normals tilted off it, and move x
+    // (checked against the contact model in tests/contact_rig_a.rs).
+    let mut m = rig_a_with_friction(0.0);
+    m.mesh.set_corner_contact(false);
     let mut o = SimOptions::new(0.02, 25_600.0);
     o.settle_s = 0.0;
     let sim = simulate(&m, &o).unwrap();
     assert!(sim.channel("acc_x").unwrap().iter().all(|v| *v == 0.0));
+    m.mesh.set_corner_contact(true);
+    let sim = simulate(&m, &o).unwrap();
+    assert!(sim.channel("acc_x").unwrap().iter().any(|v| *v != 0.0));
 }

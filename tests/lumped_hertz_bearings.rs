@@ -42,7 +42,10 @@ fn assert_same_modes(what: &str, hertz: &Modes, linear: &Modes, count: usize) {
 #[test]
 fn the_tangent_model_has_the_modes_of_the_linear_model_with_the_hertz_tangent_stiffness() {
     let tvms = TvmsOptions::default();
-    let hertz = Lumped6::from_rig(&rig_a_hertz("rig_a_hertz", None), "main", &tvms).unwrap();
+    // Conjugate contact: its approach does not depend on the supports (the
+    // extended contact's tilted corners do, slightly, through x).
+    let mut hertz = Lumped6::from_rig(&rig_a_hertz("rig_a_hertz", None), "main", &tvms).unwrap();
+    hertz.mesh.set_corner_contact(false);
     let s = static_equilibrium(&hertz, &StaticOptions::default()).unwrap();
     assert!(s.converged, "static iteration: {} steps", s.iterations);
     // The static bearing load is the mesh force F = T_p/R_bp along the LOA;
@@ -75,7 +78,8 @@ fn the_tangent_model_has_the_modes_of_the_linear_model_with_the_hertz_tangent_st
         Law::Linear([k[(0, 0)], k[(1, 1)]])
     };
     let linear = with_bearings("rig_a.urdf", "rig_a_hertz_tangent", &tangent, &[]);
-    let lin = Lumped6::from_rig(&linear, "main", &tvms).unwrap();
+    let mut lin = Lumped6::from_rig(&linear, "main", &tvms).unwrap();
+    lin.mesh.set_corner_contact(false);
     assert_same_modes("lumped6", &modes(&hertz).unwrap(), &modes(&lin).unwrap(), 5);
 
     // The response to the mesh excitation: bounded, and its mean DTE is the
@@ -237,8 +241,12 @@ fn a_turning_cage_puts_a_line_at_the_ball_pass_frequency() {
     // over one ball pitch, and the acceleration line reads (2π N f_c)² U.
     let bpf = N_BALLS as f64 * 30.0 * 0.5 * (1.0 - 4.76 / 18.0);
     let tvms = TvmsOptions::default();
-    let turning = Lumped6::from_rig(&rig_a_hertz("rig_a_hertz_cage", Some("18 mm")), "main", &tvms).unwrap();
-    let held = Lumped6::from_rig(&rig_a_hertz("rig_a_hertz_held", None), "main", &tvms).unwrap();
+    // Conjugate contact: nothing but the cage moves the pinion across the line
+    // of action (the extended contact's tilted corners push along x too).
+    let mut turning = Lumped6::from_rig(&rig_a_hertz("rig_a_hertz_cage", Some("18 mm")), "main", &tvms).unwrap();
+    let mut held = Lumped6::from_rig(&rig_a_hertz("rig_a_hertz_held", None), "main", &tvms).unwrap();
+    turning.mesh.set_corner_contact(false);
+    held.mesh.set_corner_contact(false);
     let b = &turning.ball_bearings()[0][0];
     assert!((b.ball_pass_frequency_hz(30.0) - bpf).abs() < 1e-9);
 

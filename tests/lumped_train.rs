@@ -79,8 +79,12 @@ fn rig_a_train_has_lumped6_frequencies_and_mean_mesh_force() {
 
 /// Two assemblies of one model integrated at rtol 1e-6 in differently
 /// rotated coordinates (the step control sees other components): their runs
-/// agree to a few rtol of the signal; 1e-4 of its rms bounds that.
-const SAME_RUN_REL: f64 = 1e-4;
+/// agree to a few rtol of the signal with conjugate contact only. The
+/// extended contact's corner pairs touch where δ reaches their rigid gap, a
+/// kink in the force that no step is ended on (unlike the contact switches):
+/// the step control alone resolves it, and the runs then agree to 1.0e-4 of
+/// acc_y's rms (measured); 3e-4 bounds that.
+const SAME_RUN_REL: f64 = 3e-4;
 
 #[test]
 fn rig_a_train_runs_as_lumped6() {

@@ -10,7 +10,12 @@
 //!   the crack-side bearing stronger than the other.
 //!
 //! Where the model does not reproduce a seed's claim, the test asserts what it
-//! does predict and says why it differs. All figures quoted as "measured" were
+//! does predict and says why it differs. The models run as the seeds' do, with
+//! conjugate contact only: with the extended contact of loaded teeth (the
+//! default, `lumped::corner_contact`) the neighbours' tip corners take load
+//! while a cracked tooth deflects, and the crack's impulse spreads (measured:
+//! the residual kurtosis of seeds 002/004's depths falls 185 → 172 with depth
+//! instead of rising). All figures quoted as "measured" were
 //! read off these runs (release build, Dormand–Prince at rtol 1e-6).
 //!
 //! Rig A runs (`signatures::run_synchronous`) are sampled at 920 samples per
@@ -313,7 +318,12 @@ fn seed003_mesh_frequency_rocking_over_yawing_and_left_right_bearings() {
         slices: Some(20),
         ..TvmsOptions::default()
     };
-    let model = |t: &str| Lumped18::from_rig(&load_variant(t, "seed003_nonuniform.urdf"), "main", &opts).unwrap();
+    // Seed 003's model: conjugate contact only (no extended contact).
+    let model = |t: &str| {
+        let mut m = Lumped18::from_rig(&load_variant(t, "seed003_nonuniform.urdf"), "main", &opts).unwrap();
+        m.mesh.set_corner_contact(false);
+        m
+    };
     let (mc, mh) = (model(&text), model(&without_faults(&text)));
     let coords = ["phi_p", "psi_p", "phi_g", "psi_g", "X_g1", "Y_g1", "X_g2", "Y_g2"];
     let fs = 20_800.0; // 80 samples per mesh period

@@ -92,6 +92,11 @@ for label, r in [("Dopri5", rust), ("RK4", rk4)]:
     print(f"  geartwin {label:<7} {r['simulate_s']:.4f} s median of {len(r['runs_s'])} "
           f"({r['steps']} steps, {r['rhs_evals']} rhs): {ratio:.0f}x, RMS difference {worst[label]:.2e} ({ok}); "
           f"target >= 300x {'met' if ratio >= 300 else 'NOT met'}")
+ext = next((r for r in runs if r["model"].startswith("lumped6 extended contact")), None)
+if ext:
+    print(f"  geartwin lumped6 with extended contact (the default; not the SciPy model)  {ext['simulate_s']:.4f} s "
+          f"median of {len(ext['runs_s'])} ({ext['steps']} steps, {ext['rhs_evals']} rhs): "
+          f"{ref['simulate_s'] / ext['simulate_s']:.0f}x the SciPy run of the conjugate model")
 if l18:
     print(f"  geartwin lumped18, 20 slices  {l18['simulate_s']:.3f} s median of {len(l18['runs_s'])} "
           f"({l18['steps']} steps, {l18['rhs_evals']} rhs)")

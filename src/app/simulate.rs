@@ -98,7 +98,9 @@ pub struct SimulateArgs {
     pub with_dte: bool,
     /// Add the mesh-force channel (N) even when the scene has no mesh-force probe.
     pub with_mesh_force: bool,
-    /// Contact model only: tip-corner contact off the line of action (default true).
+    /// Tip-corner (extended) contact beyond the path of contact (default true):
+    /// off the line of action in the contact model, as the pairs' corner gaps
+    /// in the lumped models (`lumped::corner_contact`).
     pub corner_contact: bool,
     /// Lumped6 and lumped8 only: the mesh at the nominal (default) or the
     /// operating centre distance.
@@ -142,12 +144,11 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
         );
     }
     match args.model {
-        ModelKind::Lumped6 => run_model(
-            &Lumped6::from_rig_with(&rig, &mesh, &tvms, args.mesh_geometry).with_context(ctx)?,
-            &rig,
-            &mesh,
-            args,
-        ),
+        ModelKind::Lumped6 => {
+            let mut model = Lumped6::from_rig_with(&rig, &mesh, &tvms, args.mesh_geometry).with_context(ctx)?;
+            model.mesh.set_corner_contact(args.corner_contact);
+            run_model(&model, &rig, &mesh, args)
+        }
         ModelKind::Lumped8 => {
             let mut model = Lumped8::from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
             let spec = &rig.mesh(&mesh).with_context(ctx)?.spec;
@@ -155,14 +156,14 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 .pair
                 .set_mesh_geometry(args.mesh_geometry, spec, &tvms)
                 .with_context(ctx)?;
+            model.pair.mesh.set_corner_contact(args.corner_contact);
             run_model(&model, &rig, &mesh, args)
         }
-        ModelKind::Lumped12 => run_model(
-            &lumped12_from_rig(&rig, &mesh, &tvms).with_context(ctx)?,
-            &rig,
-            &mesh,
-            args,
-        ),
+        ModelKind::Lumped12 => {
+            let mut model = lumped12_from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
+            model.mesh.set_corner_contact(args.corner_contact);
+            run_model(&model, &rig, &mesh, args)
+        }
         // A train of several meshes: the train's contact model; one mesh: the pair's.
         ModelKind::Contact if rig.meshes().len() > 1 => run_contact_train(&rig, args),
         ModelKind::Contact => run_contact(&rig, &mesh, args),
@@ -171,12 +172,9 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 bail!("--rrd: the train model logs no motion yet (its shafts have no single gear pair to place)");
             }
             let ctx = || format!("model train of {}", args.scene.display());
-            run_model(
-                &LumpedTrain::from_rig(&rig, &tvms).with_context(ctx)?,
-                &rig,
-                &mesh,
-                args,
-            )
+            let mut model = LumpedTrain::from_rig(&rig, &tvms).with_context(ctx)?;
+            model.set_corner_contact(args.corner_contact);
+            run_model(&model, &rig, &mesh, args)
         }
         ModelKind::Lumped18 => {
             // Seed 003's slicing: 20 slices across the face unless the TVMS
@@ -185,12 +183,9 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 slices: Some(20),
                 ..tvms
             };
-            run_model(
-                &Lumped18::from_rig(&rig, &mesh, &tvms).with_context(ctx)?,
-                &rig,
-                &mesh,
-                args,
-            )
+            let mut model = Lumped18::from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
+            model.mesh.set_corner_contact(args.corner_contact);
+            run_model(&model, &rig, &mesh, args)
         }
     }
 }

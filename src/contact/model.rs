@@ -330,7 +330,12 @@ impl ContactModel {
     /// The contact model of mesh `mesh_name` of `rig`.
     pub fn from_rig(rig: &Rig, mesh_name: &str, options: ContactOptions) -> Result<Self, ContactError> {
         let tvms = TvmsOptions::default();
-        let (lumped, drive_train, housings, ground_supports) = pair_and_drive_train(rig, mesh_name, &tvms)?;
+        let (mut lumped, mut drive_train, housings, ground_supports) = pair_and_drive_train(rig, mesh_name, &tvms)?;
+        // The lumped twin (statics, modes, parameters) shares the contact assumption.
+        lumped.mesh.set_corner_contact(options.corner_contact);
+        if let Some(d) = drive_train.as_mut() {
+            d.lumped.pair.mesh.set_corner_contact(options.corner_contact);
+        }
         let StiffnessSource::Tvms(ms) = &lumped.mesh.stiffness else {
             return Err(ContactError::Invalid("the mesh has no TVMS tables".into()));
         };

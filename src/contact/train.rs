@@ -140,7 +140,9 @@ impl ContactTrain {
             )));
         }
         let tvms = TvmsOptions::default();
-        let lumped = LumpedTrain::from_rig(rig, &tvms)?;
+        let mut lumped = LumpedTrain::from_rig(rig, &tvms)?;
+        // The lumped twin (statics, modes) shares the contact assumption.
+        lumped.set_corner_contact(options.corner_contact);
         let links = lumped.shaft_links();
         if let Some(r) = rig.inertias().iter().find(|r| !links.contains(&r.link)) {
             return Err(scene_error(format!(

@@ -20,9 +20,13 @@
 //! mesh's time constants), the response is the sum of the responses to each
 //! element of the window: a kernel K_k (order k's response per radian of window
 //! at the window's fixed end, from one run with a window of 1.5 table cells)
-//! times ∫₀^Δθ e^{±ikφ} dφ, delayed by 2πn/z for tooth n. The sign (the window
-//! grows earlier or later from its fixed end) is taken from a second run, at
-//! the reference window, whichever of the two it predicts better. Every window
+//! times ∫₀^Δθ e^{±ikφ} dφ, delayed by 2πn/z for tooth n, plus a part every
+//! window shares: with the extended contact of loaded teeth
+//! (`lumped::corner_contact`) a broken tip also takes away the tooth's corner
+//! contact beyond the end of the path, whatever the break's height. Kernel and
+//! shared part come from two runs (the small window and the reference one);
+//! the sign (the window grows earlier or later from its fixed end) from a
+//! third, between them, whichever of the two it predicts better. Every window
 //! the tooth tables can hold (the cut lies between two of their nodes: a broken
 //! slice's infinite compliance holds over half a cell, `stiffness::tvms`) and
 //! every tooth are scored on the lines; the best three windows are run, then the
@@ -144,26 +148,40 @@ pub(super) fn fit_breakage(
     }
     let ref_node = grid.node_of(reference);
     let refr = ev.run(vec![make(0, ref_node)])?;
-    let (d_small, d_ref) = (delta(&small), delta(&refr));
+    // A third window between the two decides the direction.
+    let mid_node = (small_node + ref_node) / 2;
+    let mid = ev.run(vec![make(0, mid_node)])?;
+    let (d_small, d_ref, d_mid) = (delta(&small), delta(&refr), delta(&mid));
     let on_shaft: Vec<usize> = (0..lines.index.len()).filter(|&i| lines.index[i].2 == shaft).collect();
     let order = |i: usize| lines.index[i].3 as f64;
-    let small_window = grid.window_rad(small_node);
-    // Kernel-predicted lines of a window Δθ at tooth 0 (zero off the shaft).
+    let (small_window, ref_window) = (grid.window_rad(small_node), grid.window_rad(ref_node));
+    // Predicted lines of a window Δθ at tooth 0 (zero off the shaft): a part
+    // C that every window shares — the lost tip's extended contact beyond the
+    // end of the path (`lumped::corner_contact`), which any break removes —
+    // plus the kernel K times the window's integral, both from the small and
+    // the reference run.
     let predict = |window: f64, sign: f64| -> Vec<Complex64> {
         let mut p = vec![Complex64::default(); lines.index.len()];
         for &i in &on_shaft {
             let k = order(i);
-            p[i] = d_small[i] * window_line(k, window, sign) / window_line(k, small_window, sign);
+            let (w_small, w_ref) = (window_line(k, small_window, sign), window_line(k, ref_window, sign));
+            let kernel = if (w_ref - w_small).norm() > 0.0 {
+                (d_ref[i] - d_small[i]) / (w_ref - w_small)
+            } else {
+                d_small[i] / w_small
+            };
+            let shared = d_small[i] - kernel * w_small;
+            p[i] = shared + kernel * window_line(k, window, sign);
         }
         p
     };
-    // The direction whose prediction explains the reference run better.
+    // The direction whose prediction explains the third run better.
     let sign = [1.0, -1.0]
         .into_iter()
         .max_by(|&a, &b| {
             let gain = |s: f64| {
                 lines
-                    .solve(&d_ref, &[predict(grid.window_rad(ref_node), s)], Some(shaft))
+                    .solve(&d_mid, &[predict(grid.window_rad(mid_node), s)], Some(shaft))
                     .1
             };
             gain(a).total_cmp(&gain(b))
@@ -221,7 +239,9 @@ pub(super) fn fit_breakage(
             }
         }
     }
-    let fallback = if refr.j[1] < small.j[1] { refr } else { small };
+    let fallback = [refr, mid]
+        .into_iter()
+        .fold(small, |a, b| if b.j[1] < a.j[1] { b } else { a });
     Ok(runs
         .into_iter()
         .map(|r| r.2)

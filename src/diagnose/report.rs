@@ -102,21 +102,8 @@ pub fn finding_sentence(f: &Finding) -> String {
             alternatives.join("; or ")
         )
     };
-    // What else the catalogue's nearest effect stands for (measured: a healthy
-    // rig A from the contact model, whose loaded teeth touch at the tip corner
-    // before the theoretical path begins, is diagnosed by lumped6 as a pinion
-    // profile deviation of 7.5 µm form, confidence 0.99; README, "Controls
-    // from the contact model").
-    let caveat = match f.effect {
-        super::Effect::ProfileDeviation { .. } => {
-            " A form deviation of the mesh harmonics is also what extended (tip-corner) contact of loaded teeth looks \
-             like to a lumped model, whose mesh stiffness ends at the theoretical path: check the loaded contact \
-             before regrinding."
-        }
-        _ => "",
-    };
     format!(
-        "The model lacks {}: with {} the order-line chi-square excess falls from {:.3} to {:.3}, and the held-out half improves by {:.0} (confidence {:.2}). Evidence: {}.{tie}{caveat}",
+        "The model lacks {}: with {} the order-line chi-square excess falls from {:.3} to {:.3}, and the held-out half improves by {:.0} (confidence {:.2}). Evidence: {}.{tie}",
         f.effect.name(),
         params.join(", "),
         f.fit_before,

@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector, Matrix2};
 
 use super::ball_bearing::{deflection_under, set_force_n, set_tangent_n_per_m, static_bearing_load_n, BallBearing};
 use super::governor::SpeedGovernor;
-use super::mesh_force::{Approach, MeshCoupling, MeshLoad, StiffnessSource};
+use super::mesh_force::{Approach, ApproachParts, MeshCoupling, MeshLoad, StiffnessSource};
 use super::unbalance::{MassUnbalance, UnbalancedBody};
 use super::{
     equivalent_mass_kg, GearBody, LumpedError, LumpedModel, MeshParams, OperatingPoint, Probes, RadialSupport,
@@ -124,7 +124,7 @@ impl Lumped6 {
             params.pinion.polar_inertia_kg_m2,
             params.gear.polar_inertia_kg_m2,
         );
-        let mesh = MeshCoupling::new(
+        let mut mesh = MeshCoupling::new(
             stiffness,
             params.mesh.damping_ratio,
             m_e,
@@ -132,6 +132,7 @@ impl Lumped6 {
             params.mesh.backlash_m,
             params.operating.pinion_speed_rad_s,
         );
+        mesh.set_corner_contact(params.mesh.corner_contact);
         let gear_torque_nm = mesh.balanced_load_torque_nm(params.operating.pinion_torque_nm);
         let (rb_sum, twenty) = (mesh.pinion_base_radius_m + mesh.gear_base_radius_m, 20f64.to_radians());
         let (alpha_w, a0) = match &mesh.stiffness {
@@ -178,9 +179,18 @@ impl Lumped6 {
         let delta_rate = v[1] + rbp * v[2] - v[4] + rbg * v[5];
         let angle = self.pinion_angle_rad(t, q);
         let shift = self.mesh_shift_m(angle, q);
-        let m = self
-            .mesh
-            .load_at(angle, mode, &Approach::planar(delta, delta_rate), shift);
+        let m = self.mesh.load_at(
+            angle,
+            mode,
+            &Approach {
+                parts: Some(ApproachParts {
+                    rolling_m: rbp * q[2] + rbg * q[5],
+                    across_m: q[0] - q[3],
+                }),
+                ..Approach::planar(delta, delta_rate)
+            },
+            shift,
+        );
         let gear_angle = self.gear_angle_rad(t, q);
         let sp = self.support_force_n(0, angle, [q[0], q[1]], [v[0], v[1]]);
         let sg = self.support_force_n(1, gear_angle, [q[3], q[4]], [v[3], v[4]]);
@@ -192,7 +202,7 @@ impl Lumped6 {
             rotating[at] += fx;
             rotating[at + 1] += fy;
         }
-        acc[0] = (m.friction_n + rotating[0] + sp[0]) * inv[0];
+        acc[0] = (m.friction_n + m.corner_across_n + rotating[0] + sp[0]) * inv[0];
         acc[1] = (-m.normal_n + rotating[1] + sp[1]) * inv[1];
         // The operating geometry's lever arms of a run-out (`operating_mesh`).
         let (arm_p, arm_g) = if self.mesh.operating_geometry().is_some() {
@@ -201,10 +211,10 @@ impl Lumped6 {
             (0.0, 0.0)
         };
         let (lever_p, lever_g) = (rbp + arm_p, rbg + arm_g);
-        acc[2] = (torque_p - lever_p * m.normal_n + m.friction_torque_pinion_nm) * inv[2];
-        acc[3] = (-m.friction_n + rotating[2] + sg[0]) * inv[3];
+        acc[2] = (torque_p - lever_p * m.normal_n + m.friction_torque_pinion_nm + m.corner_torque_pinion_nm) * inv[2];
+        acc[3] = (-m.friction_n - m.corner_across_n + rotating[2] + sg[0]) * inv[3];
         acc[4] = (m.normal_n + rotating[3] + sg[1]) * inv[4];
-        acc[5] = (torque_g - lever_g * m.normal_n + m.friction_torque_gear_nm) * inv[5];
+        acc[5] = (torque_g - lever_g * m.normal_n + m.friction_torque_gear_nm + m.corner_torque_gear_nm) * inv[5];
         m
     }
 

@@ -21,8 +21,12 @@
 //!   a slice's force is cut at zero (a contact does not pull);
 //! - friction μ |F_is| across the LOA, reversing at the pitch point (seed 000
 //!   §1, F_f = f F_p, pair by pair). Its lever arms are the roll lengths s_p,
-//!   s_g of the contact (seed 000's R tan β ∓ H).
+//!   s_g of the contact (seed 000's R tan β ∓ H);
+//! - extended contact (default on, [`super::corner_contact`]): the pair just
+//!   before A and the pair just after E, each with the kinematic error −ε(u)
+//!   of its tip corner's rigid gap, touch when δ exceeds ε.
 
+use super::corner_contact::{CornerGaps, PathEnd};
 use super::operating_mesh::{OperatingMesh, WorkingGeometry};
 use super::pair_table::{PairTable, TOOTH_TABLE_POINTS};
 use crate::gear::ContactPair;
@@ -76,6 +80,18 @@ pub struct MeshLoad {
     pub friction_torque_gear_nm: f64,
     /// Stiffness of the slices in contact, N/m.
     pub contact_stiffness_n_per_m: f64,
+    /// Force on the pinion along x from the tilt of the corner contacts'
+    /// normals off the line of action, N (the gear receives its opposite;
+    /// [`super::corner_contact`]).
+    pub corner_across_n: f64,
+    /// Σ_s of that force's slices times L_s, N·m.
+    pub corner_across_moment_nm: f64,
+    /// Torque on the pinion (θ sense) that the corner contacts' levers add to
+    /// −r_bp F, N·m.
+    pub corner_torque_pinion_nm: f64,
+    /// Torque on the gear (θ sense) that the corner contacts' levers add to
+    /// −r_bg F, N·m.
+    pub corner_torque_gear_nm: f64,
 }
 
 /// The mesh element: stiffness, damping, friction, backlash.
@@ -109,6 +125,9 @@ pub struct MeshCoupling {
     mode_pairs: Vec<ModePairs>,
     /// Whether any pair has a kinematic error (profile deviation, eccentricity).
     kinematic_errors: bool,
+    /// Tip-corner contact of the pairs just beyond the path of contact
+    /// (`None`: only the pairs on the path carry load; see [`super::corner_contact`]).
+    corners: Option<Box<CornerGaps>>,
 }
 
 /// The pairs in contact in one mode of the first mesh period: their mesh
@@ -122,6 +141,8 @@ struct ModePairs {
 
 /// Most pairs in contact at once (transverse contact ratio below 3).
 const MAX_PAIRS: usize = 4;
+/// Pairs a mesh force reads: those on the path and one corner beyond each end.
+const SLOTS: usize = MAX_PAIRS + 2;
 
 /// The pairs in contact in mode k (0 ≤ k < switches per period) of period 0.
 fn mode_pairs(ms: &MeshStiffness, sw: &SwitchTable, k: i64, rotation_sign: f64) -> ModePairs {
@@ -191,6 +212,7 @@ const CONTACT_NONE: ContactAt = ContactAt {
     gear_roll_m: 0.0,
     kinematic_error_m: 0.0,
     friction_sign: 0.0,
+    corner: None,
 };
 
 /// The flank approach across the face: δ(L) = δ + L δ', δ̇(L) = δ̇ + L δ̇'.
@@ -204,6 +226,23 @@ pub struct Approach {
     pub rate_m_per_s: f64,
     /// Rate of the slope δ̇', 1/s.
     pub slope_rate_per_s: f64,
+    /// The parts of δ a corner contact weighs by its own geometry (None: the
+    /// corner's overlap is δ − ε, to first order in its tilt).
+    pub parts: Option<ApproachParts>,
+}
+
+/// The coordinates behind δ = (y_p − y_g) + (r_bp θ_p + r_bg θ_g) that a
+/// corner contact, whose normal n is tilted off the line of action and whose
+/// levers are not the base radii, weighs differently: its overlap is, to first
+/// order, n_y (y_p − y_g) + n_x (x_p − x_g) + (L_g / r_bg)(r_bp θ_p + r_bg θ_g)
+/// − ε(φ) (virtual work of the force F n with levers L_p, L_g, the rigid
+/// gap ε tabulated against the pinion's angle φ, which carries θ_p).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ApproachParts {
+    /// r_bp θ_p + r_bg θ_g, m.
+    pub rolling_m: f64,
+    /// x_p − x_g across the line of action, m.
+    pub across_m: f64,
 }
 
 impl Approach {
@@ -213,6 +252,20 @@ impl Approach {
             delta_m,
             rate_m_per_s,
             ..Approach::default()
+        }
+    }
+
+    /// The mid-plane overlap of a corner contact with normal `normal` (n_x,
+    /// n_y) and gear lever `gear_lever_m` before its rigid gap, m.
+    #[inline]
+    fn corner_overlap_m(&self, normal: [f64; 2], gear_lever_m: f64, gear_base_radius_m: f64) -> f64 {
+        match &self.parts {
+            None => self.delta_m,
+            Some(p) => {
+                normal[1] * (self.delta_m - p.rolling_m)
+                    + normal[0] * p.across_m
+                    + gear_lever_m / gear_base_radius_m * p.rolling_m
+            }
         }
     }
 }
@@ -348,6 +401,10 @@ impl MeshCoupling {
             StiffnessSource::Constant { stiffness_n_per_m, .. } => *stiffness_n_per_m,
         };
         let base_radii_m = stiffness.base_radii_m();
+        let corners = match &stiffness {
+            StiffnessSource::Tvms(ms) => Some(Box::new(CornerGaps::new(&ms.geometry))),
+            StiffnessSource::Constant { .. } => None,
+        };
         let rotation_sign = if pinion_speed_rad_s < 0.0 { -1.0 } else { 1.0 };
         let (switches, table, mode_pairs, kinematic_errors) = match &stiffness {
             StiffnessSource::Tvms(ms) => {
@@ -375,10 +432,26 @@ impl MeshCoupling {
             pinion_base_radius_m: base_radii_m.0,
             gear_base_radius_m: base_radii_m.1,
             rotation_sign,
+            corners,
             mode_pairs,
             kinematic_errors,
             operating: None,
         }
+    }
+
+    /// Switches the tip-corner contact beyond the path of contact on (the
+    /// default for a tabulated TVMS) or off (only the pairs on the path of
+    /// contact carry load, as in the seed papers' models).
+    pub fn set_corner_contact(&mut self, on: bool) {
+        self.corners = match (&self.stiffness, on) {
+            (StiffnessSource::Tvms(ms), true) => Some(Box::new(CornerGaps::new(&ms.geometry))),
+            _ => None,
+        };
+    }
+
+    /// Whether the tip-corner contact beyond the path of contact is on.
+    pub fn corner_contact(&self) -> bool {
+        self.corners.is_some()
     }
 
     /// Makes the mesh follow the operating centre distance (`Some`) or the
@@ -557,49 +630,120 @@ impl MeshCoupling {
         };
         let (period, k_mode) = sw.split(mode);
         let pattern = &self.mode_pairs[k_mode];
+        let n_slices = ms.slices();
         let (zp, zg) = (g.pinion.teeth as i64, g.gear.teeth as i64);
         let per_tooth = self.kinematic_errors || table.has_tooth_conditions();
-        let mut ks = [0.0; MAX_PAIRS];
-        let mut pairs = [PAIR_NONE; MAX_PAIRS];
+        let teeth = |j: i64| {
+            // Tooth numbers cost two integer divisions: only when they matter.
+            if per_tooth {
+                (j.rem_euclid(zp) as u32, j.rem_euclid(zg) as u32)
+            } else {
+                (0, 0)
+            }
+        };
+        let mut ks = [0.0; SLOTS];
+        let mut pairs = [PAIR_NONE; SLOTS];
+        let mut kinematic = [0.0; SLOTS];
+        let mut friction = [0.0; SLOTS];
+        let mut tilt = [None; SLOTS];
+        let mut n = 0;
         let mut total_k = 0.0;
         for i in 0..pattern.count {
             let j = pattern.indices[i] + period;
             let (s, loa) = path.roll(g, j, pinion_angle_rad);
-            // Tooth numbers cost two integer divisions: only when they matter.
-            let (tp, tg) = if per_tooth {
-                (j.rem_euclid(zp) as u32, j.rem_euclid(zg) as u32)
-            } else {
-                (0, 0)
-            };
-            pairs[i] = ContactPair {
+            let (tp, tg) = teeth(j);
+            pairs[n] = ContactPair {
                 mesh_index: j,
                 pinion_tooth: tp,
                 gear_tooth: tg,
                 pinion_roll_m: s,
                 gear_roll_m: loa - s,
             };
-            ks[i] = path.pair_stiffness(&pairs[i]);
-            total_k += ks[i];
+            ks[n] = path.pair_stiffness(&pairs[n]);
+            if self.kinematic_errors {
+                kinematic[n] = ms.kinematic_error(&pairs[n], pinion_angle_rad);
+            }
+            friction[n] = pattern.friction_sign[i];
+            total_k += ks[n];
+            n += 1;
+        }
+        if let (Some(corners), true) = (&self.corners, pattern.count > 0) {
+            // The newest pair's successor is before A, the oldest's predecessor after E.
+            let beyond = [
+                (pattern.indices[pattern.count - 1] + 1, PathEnd::Approach, -1.0),
+                (pattern.indices[0] - 1, PathEnd::Recess, 1.0),
+            ];
+            let (start, end, loa) = path.ends(g);
+            for (j, side, pitch_side) in beyond {
+                let j = j + period;
+                let s = path.unclamped_roll(g, j, pinion_angle_rad);
+                let overrun = match side {
+                    PathEnd::Approach => start - s,
+                    PathEnd::Recess => s - end,
+                };
+                let Some(c) = corners.at(side, overrun) else {
+                    continue;
+                };
+                let (tp, tg) = teeth(j);
+                let at_corner = ContactPair {
+                    mesh_index: j,
+                    pinion_tooth: tp,
+                    gear_tooth: tg,
+                    pinion_roll_m: c.pinion_roll_m,
+                    gear_roll_m: c.gear_roll_m,
+                };
+                let e = -c.gap_m
+                    + if self.kinematic_errors {
+                        ms.kinematic_error(&at_corner, pinion_angle_rad)
+                    } else {
+                        0.0
+                    };
+                // Its overlap before the rigid gap, and the difference from δ that
+                // every slice of it shares.
+                // Under the operating geometry the centres' displacement is in the
+                // working path's ends already: there the overlap is δ − ε.
+                let shift = match &self.operating {
+                    None => a.corner_overlap_m(c.normal, c.gear_lever_m, self.gear_base_radius_m) - a.delta_m,
+                    Some(_) => 0.0,
+                };
+                // A 2-D pair that does not touch carries nothing; a sliced one may
+                // touch at one end of the face.
+                let touches = a.delta_m + shift + e > 0.0;
+                if !touches && n_slices == 1 {
+                    continue;
+                }
+                // The corner's stiffness: the pair table at the rolls held on the path.
+                let roll = s.clamp(start, end);
+                pairs[n] = ContactPair {
+                    pinion_roll_m: roll,
+                    gear_roll_m: loa - roll,
+                    ..at_corner
+                };
+                ks[n] = path.pair_stiffness(&pairs[n]);
+                kinematic[n] = e + shift;
+                friction[n] = self.rotation_sign * pitch_side;
+                tilt[n] = Some((c.normal, c.pinion_lever_m, c.gear_lever_m));
+                if touches {
+                    total_k += ks[n];
+                }
+                n += 1;
+            }
         }
         if total_k <= 0.0 {
             return out;
         }
-        let n_slices = ms.slices();
-        for i in 0..pattern.count {
+        for i in 0..n {
             let p = &pairs[i];
             let c = ContactAt {
                 pinion_roll_m: p.pinion_roll_m,
                 gear_roll_m: p.gear_roll_m,
-                kinematic_error_m: if self.kinematic_errors {
-                    ms.kinematic_error(p, pinion_angle_rad)
-                } else {
-                    0.0
-                },
+                kinematic_error_m: kinematic[i],
                 friction_sign: if self.friction_coefficient != 0.0 {
-                    pattern.friction_sign[i]
+                    friction[i]
                 } else {
                     0.0
                 },
+                corner: tilt[i],
             };
             if n_slices == 1 {
                 if ks[i] > 0.0 {
@@ -630,14 +774,27 @@ impl MeshCoupling {
         let f = if drive > 0.0 {
             (k * drive + damping).max(0.0)
         } else {
+            // The back flanks belong to the pairs on the path, not to a corner.
             match self.backlash_m {
-                Some(b) if delta < -b => (k * (delta + b) + damping).min(0.0),
+                Some(b) if delta < -b && c.corner.is_none() => (k * (delta + b) + damping).min(0.0),
                 _ => return,
             }
         };
-        out.normal_n += f;
-        out.normal_moment_nm += f * l;
         out.contact_stiffness_n_per_m += k;
+        if let Some((n, lever_p, lever_g)) = c.corner {
+            // A corner pushes along its normal n: F n_y along the line of action,
+            // F n_x across it, and levers other than the base radii.
+            let along = f * n[1];
+            out.normal_n += along;
+            out.normal_moment_nm += along * l;
+            out.corner_across_n -= f * n[0];
+            out.corner_across_moment_nm -= f * n[0] * l;
+            out.corner_torque_pinion_nm -= f * lever_p - self.pinion_base_radius_m * along;
+            out.corner_torque_gear_nm -= f * lever_g - self.gear_base_radius_m * along;
+        } else {
+            out.normal_n += f;
+            out.normal_moment_nm += f * l;
+        }
         if c.friction_sign != 0.0 {
             // Friction on the pinion along x; torques −s_p f_x (pinion) and −s_g f_x (gear)
             // follow from the contact point's position relative to each centre.
@@ -676,6 +833,25 @@ impl ContactPath<'_> {
         }
     }
 
+    /// Pinion roll of mesh index j at pinion angle φ, not held on the path, m.
+    #[inline]
+    fn unclamped_roll(&self, g: &crate::gear::MeshGeometry, j: i64, pinion_angle_rad: f64) -> f64 {
+        match self {
+            ContactPath::Nominal(_) => g.roll_of_index(j, pinion_angle_rad),
+            ContactPath::Operating(om, w) => om.roll_of_index(w, j, pinion_angle_rad),
+        }
+    }
+
+    /// Pinion rolls of the start A and the end E of the path of contact and
+    /// the length T1T2 of the line of action, m.
+    #[inline]
+    fn ends(&self, g: &crate::gear::MeshGeometry) -> (f64, f64, f64) {
+        match self {
+            ContactPath::Nominal(_) => (g.start_roll_m, g.end_roll_m, g.loa_length_m),
+            ContactPath::Operating(_, w) => (w.start_roll_m, w.end_roll_m, w.loa_length_m),
+        }
+    }
+
     #[inline]
     fn pair_stiffness(&self, p: &ContactPair) -> f64 {
         match self {
@@ -700,4 +876,6 @@ struct ContactAt {
     gear_roll_m: f64,
     kinematic_error_m: f64,
     friction_sign: f64,
+    /// A corner contact's normal (n_x, n_y) and levers (L_p, L_g), m; None on the path.
+    corner: Option<([f64; 2], f64, f64)>,
 }

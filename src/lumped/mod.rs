@@ -15,6 +15,7 @@
 //! shafts and meshes in the scene frame (`--model train`).
 
 pub mod ball_bearing;
+pub mod corner_contact;
 pub mod eigen;
 pub mod from_rig;
 pub mod governor;
@@ -43,7 +44,7 @@ pub use lumped12::{Lumped12, Lumped12Params, TwoBearings};
 pub use lumped18::{housing_channel_prefix, Lumped18, Lumped18Params, ShaftSupports, HOUSING_CHANNELS};
 pub use lumped6::{Lumped6, Lumped6Params};
 pub use lumped8::{Lumped8, Lumped8Params};
-pub use mesh_force::{Approach, MeshCoupling, MeshLoad, StiffnessSource, SwitchTable};
+pub use mesh_force::{Approach, ApproachParts, MeshCoupling, MeshLoad, StiffnessSource, SwitchTable};
 pub use operating_mesh::{MeshGeometryChoice, OperatingMesh, OperatingMeshOptions, WorkingGeometry};
 pub(crate) use params::positive;
 pub use params::{

@@ -174,6 +174,10 @@ pub struct MeshParams {
     pub friction_coefficient: f64,
     /// Backlash along the LOA, m (default `None`: back flanks never touch).
     pub backlash_m: Option<f64>,
+    /// Tip-corner (extended) contact of the pairs just beyond the path of
+    /// contact (default true; false: only the path's pairs carry load, as in
+    /// the seed papers; [`super::corner_contact`]).
+    pub corner_contact: bool,
 }
 
 impl Default for MeshParams {
@@ -182,6 +186,7 @@ impl Default for MeshParams {
             damping_ratio: 0.07,
             friction_coefficient: 0.0,
             backlash_m: None,
+            corner_contact: true,
         }
     }
 }
@@ -203,6 +208,7 @@ impl MeshParams {
             damping_ratio: spec.damping_ratio,
             friction_coefficient: friction.unwrap_or(0.0),
             backlash_m: (spec.backlash_m > 0.0).then(|| spec.backlash_m * working_pressure_angle_rad.cos()),
+            corner_contact: true,
         }
     }
 }

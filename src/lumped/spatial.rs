@@ -37,7 +37,7 @@ use super::ball_bearing::{deflection_under, BallBearing};
 use super::governor::SpeedGovernor;
 use super::lumped12::Lumped12Params;
 use super::lumped18::Lumped18Params;
-use super::mesh_force::{Approach, MeshCoupling, StiffnessSource};
+use super::mesh_force::{Approach, ApproachParts, MeshCoupling, StiffnessSource};
 use super::unbalance::{MassUnbalance, UnbalancedBody};
 use super::{
     equivalent_mass_kg, GearBody, LumpedError, LumpedModel, MeshParams, OperatingPoint, Probes, RadialSupport,
@@ -298,7 +298,7 @@ impl SpatialPair {
         let (operating, gyroscopic) = (*operating, gyroscopic);
         let polar = (pinion.polar_inertia_kg_m2, gear.polar_inertia_kg_m2);
         let m_e = equivalent_mass_kg(stiffness.base_radii_m(), polar.0, polar.1);
-        let mesh = MeshCoupling::new(
+        let mut mesh = MeshCoupling::new(
             stiffness,
             mesh_params.damping_ratio,
             m_e,
@@ -306,6 +306,7 @@ impl SpatialPair {
             mesh_params.backlash_m,
             operating.pinion_speed_rad_s,
         );
+        mesh.set_corner_contact(mesh_params.corner_contact);
         let gear_torque_nm = mesh.balanced_load_torque_nm(operating.pinion_torque_nm);
         let mut model = SpatialPair {
             params,
@@ -408,6 +409,10 @@ impl SpatialPair {
             slope: q[PHIP] - q[PHIG],
             rate_m_per_s: v[YP] + rbp * v[THP] - v[YG] + rbg * v[THG],
             slope_rate_per_s: v[PHIP] - v[PHIG],
+            parts: Some(ApproachParts {
+                rolling_m: rbp * q[THP] + rbg * q[THG],
+                across_m: q[XP] - q[XG],
+            }),
         }
     }
 
@@ -445,16 +450,20 @@ impl SpatialPair {
         }
         let m = self.mesh.load(self.pinion_angle_rad(t, q), mode, &self.approach(q, v));
         let (rbp, rbg) = (self.mesh.pinion_base_radius_m, self.mesh.gear_base_radius_m);
-        f[XP] += m.friction_n;
+        let (across, across_moment) = (
+            m.friction_n + m.corner_across_n,
+            m.friction_moment_nm + m.corner_across_moment_nm,
+        );
+        f[XP] += across;
         f[YP] -= m.normal_n;
         f[PHIP] -= m.normal_moment_nm;
-        f[PSIP] += m.friction_moment_nm;
-        f[THP] += -rbp * m.normal_n + m.friction_torque_pinion_nm;
-        f[XG] -= m.friction_n;
+        f[PSIP] += across_moment;
+        f[THP] += -rbp * m.normal_n + m.friction_torque_pinion_nm + m.corner_torque_pinion_nm;
+        f[XG] -= across;
         f[YG] += m.normal_n;
         f[PHIG] += m.normal_moment_nm;
-        f[PSIG] -= m.friction_moment_nm;
-        f[THG] += -rbg * m.normal_n + m.friction_torque_gear_nm;
+        f[PSIG] -= across_moment;
+        f[THG] += -rbg * m.normal_n + m.friction_torque_gear_nm + m.corner_torque_gear_nm;
         for u in &self.unbalance {
             let (fx, fy) = u.force_n(&self.operating, rbp / rbg, t);
             let (ix, iy) = if u.body == UnbalancedBody::Pinion {

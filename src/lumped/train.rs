@@ -77,7 +77,7 @@ use nalgebra::{DMatrix, DVector, Matrix2};
 
 use super::ball_bearing::{deflection_under, set_force_n, set_tangent_n_per_m, BallBearing};
 use super::governor::SpeedGovernor;
-use super::mesh_force::{Approach, MeshCoupling, MeshLoad};
+use super::mesh_force::{Approach, ApproachParts, MeshCoupling, MeshLoad};
 use super::{GearBody, LumpedError, LumpedModel, OperatingPoint, Probes, RadialSupport, TorsionalCoupling};
 use crate::solve::OdeSystem;
 
@@ -158,7 +158,15 @@ impl TrainMesh {
             d += g * q[i];
             r += g * v[i];
         }
-        Approach::planar(d, r)
+        let g = &self.approach_gradient;
+        let (p, gear) = (g[0].0, g[3].0);
+        Approach {
+            parts: Some(ApproachParts {
+                rolling_m: g[2].1 * q[g[2].0] + g[5].1 * q[g[5].0],
+                across_m: self.across[0] * (q[p] - q[gear]) + self.across[1] * (q[p + 1] - q[gear + 1]),
+            }),
+            ..Approach::planar(d, r)
+        }
     }
 
     /// Flank approach δ = g·q, m.
@@ -238,6 +246,14 @@ pub fn train_mesh_force_channel(mesh: &str) -> String {
 }
 
 impl LumpedTrain {
+    /// Switches every mesh's tip-corner contact beyond the path of contact
+    /// ([`MeshCoupling::set_corner_contact`]; default on).
+    pub fn set_corner_contact(&mut self, on: bool) {
+        for m in &mut self.meshes {
+            m.coupling.set_corner_contact(on);
+        }
+    }
+
     /// Assembles the model from its parts (`from_rig` reads them from a
     /// scene): the load torque `load_torque_nm` acts against the load shaft's
     /// rotation, the input torque of `operating` on the input shaft.
@@ -534,10 +550,20 @@ impl LumpedTrain {
         let (mut modes, mut angles) = ([0; MAX_TRAIN_MESHES], [0.0; MAX_TRAIN_MESHES]);
         self.mesh_modes(t, q, held, &mut modes, &mut angles);
         for (i, m) in self.meshes.iter().enumerate() {
-            let f = m.coupling.load(angles[i], modes[i], &m.approach(q, v)).normal_n;
+            let load = m.coupling.load(angles[i], modes[i], &m.approach(q, v));
             for &(k, g) in &m.approach_gradient {
-                acc[k] -= f * g;
+                acc[k] -= load.normal_n * g;
             }
+            // The corner contacts' push across the line of action and their levers
+            // (`corner_contact`), in the mesh frame's θ sense s_p.
+            let g = &m.approach_gradient;
+            let (p, gear) = (g[0].0, g[3].0);
+            for axis in 0..2 {
+                acc[p + axis] += load.corner_across_n * m.across[axis];
+                acc[gear + axis] -= load.corner_across_n * m.across[axis];
+            }
+            acc[g[2].0] += m.pinion_sense * load.corner_torque_pinion_nm;
+            acc[g[5].0] += m.pinion_sense * load.corner_torque_gear_nm;
         }
         for (a, w) in acc.iter_mut().zip(&self.inverse_mass) {
             *a *= w;

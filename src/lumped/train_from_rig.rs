@@ -233,7 +233,7 @@ fn train_mesh(
         (go + 2, sp * rbg),
     ];
     let m_e = equivalent_mass_kg((rbp, rbg), p.body.polar_inertia_kg_m2, g.body.polar_inertia_kg_m2);
-    let coupling = MeshCoupling::new(
+    let mut coupling = MeshCoupling::new(
         StiffnessSource::Tvms(Box::new(ms)),
         params.damping_ratio,
         m_e,
@@ -241,6 +241,7 @@ fn train_mesh(
         params.backlash_m,
         rig.drive().speed_rad_per_s * p.speed_ratio,
     );
+    coupling.set_corner_contact(params.corner_contact);
     Ok(TrainMesh {
         name: name.clone(),
         coupling,

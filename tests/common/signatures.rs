@@ -95,7 +95,9 @@ pub struct SyncRun {
 /// decimation filter's mirrored ends). Sample k then sits at pinion angle
 /// 2π (k / SAMPLES_PER_REV + 1): whole revolutions from the tacho's angle 0.
 pub fn run_synchronous(rig: &Rig, revolutions: usize) -> SyncRun {
-    let model = Lumped6::from_rig(rig, "main", &TvmsOptions::default()).unwrap();
+    let mut model = Lumped6::from_rig(rig, "main", &TvmsOptions::default()).unwrap();
+    // The seeds' models: conjugate contact only (no extended contact).
+    model.mesh.set_corner_contact(false);
     let shaft_hz = model.params.operating.pinion_speed_rad_s / TAU;
     let sample_rate_hz = SAMPLES_PER_REV as f64 * shaft_hz;
     let mut o = SimOptions::new((revolutions + 2) as f64 / shaft_hz, sample_rate_hz * OVERSAMPLE as f64);
