@@ -99,10 +99,13 @@ fn operating_mesh_geometry_is_recorded_and_refused_where_a_model_has_none() {
     // distance (rig A: +12.7 µm), whose path of contact is 0.6 % shorter: less
     // double contact, a lower mean stiffness, a mean DTE 0.6 % higher
     // (tests/contact_rig_a.rs: 6.013 against 5.980 µm over 0.5 s); between
-    // 0.2 and 1 % here, and the sidecar says which geometry ran.
+    // 0.2 and 1 % here, and the sidecar says which geometry ran. Conjugate
+    // contact, as that figure: with the extended contact (the default) the
+    // corners carry on beyond the shorter path's ends, and the mean rises
+    // by 0.14 % only.
     let run = |geometry: &str, name: &str| {
         let csv = tmp(name);
-        let out = rig_a_with_dte(&["--mesh-geometry", geometry], &csv);
+        let out = rig_a_with_dte(&["--mesh-geometry", geometry, "--no-corner-contact"], &csv);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         geartwin::record::read(&csv).unwrap()
     };
