@@ -8,10 +8,13 @@
 //! the effects and parameters switched on. CASE `ci` writes the two short
 //! recordings shipped under `assets/recordings/` (`concealed::ci_cases`):
 //! `cargo run --release --no-default-features --example concealed -- assets/recordings 2 ci`.
+//! With `GEARTWIN_CONJUGATE=1` in the environment the generator runs with
+//! conjugate contact (no tip-corner contact beyond the path), as the seed
+//! papers' models do.
 
 use std::path::PathBuf;
 
-use geartwin::diagnose::concealed::{cases, ci_cases, clean_run, recording};
+use geartwin::diagnose::concealed::{cases, ci_cases, clean_run_with_contact, recording};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -20,6 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let wanted: Vec<String> = args.collect();
     let rig = geartwin::scene::load(std::path::Path::new("assets/recordings/rig_a_lumped18.urdf"))?;
     let fs = 25_600.0;
+    let corner_contact = std::env::var("GEARTWIN_CONJUGATE").map_or(true, |v| v != "1");
     std::fs::create_dir_all(&out)?;
     let set = if wanted.iter().any(|w| w == "ci") {
         ci_cases()
@@ -30,7 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if !wanted.is_empty() && !wanted.iter().any(|w| w == case.name || w == "ci") {
             continue;
         }
-        let clean = clean_run(&rig, &case, duration, fs)?;
+        let clean = clean_run_with_contact(&rig, &case, duration, fs, corner_contact)?;
         let rec = recording(&rig, &clean, &case, fs)?;
         geartwin::record::write(&rec, &out.join(format!("{}.csv.gz", case.name)))?;
         let truth: Vec<serde_json::Value> = case
@@ -39,7 +43,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|e| serde_json::json!({"effect": e.name(), "parameters": e.parameters()}))
             .collect();
         let text = serde_json::to_string_pretty(&serde_json::json!({
-            "case": case.name, "noise_fraction": case.noise_fraction, "drift": case.drift, "effects": truth}))?;
+            "case": case.name, "noise_fraction": case.noise_fraction, "drift": case.drift,
+            "generator_contact": if corner_contact { "tip_corner" } else { "conjugate" }, "effects": truth}))?;
         geartwin::atomic::write_atomic(&out.join(format!("{}.truth.json", case.name)), text.as_bytes())?;
         println!("wrote {}", case.name);
     }

@@ -14,7 +14,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use geartwin::diagnose::concealed::{cases, clean_run, recording, Case};
+use geartwin::diagnose::concealed::{cases, ci_cases, clean_run, clean_run_with_contact, recording, Case};
 use geartwin::diagnose::objective::MODEL_TOLERANCE;
 use geartwin::diagnose::sync::{Half, ShaftClock};
 use geartwin::diagnose::{diagnose, DiagnoseOptions, Diagnosis, Effect, ModelChoice, ModelSpec, Shaft};
@@ -60,6 +60,28 @@ fn control_recording_has_no_finding_above_one_half() {
     assert_eq!(r["verdict"], "no_significant_mismatch");
     // The acquisition delay is calibrated, never a finding.
     assert_eq!(r["calibration"][0]["parameter"], "acquisition_delay_s");
+}
+
+/// A control from a generator with conjugate contact (lumped18 without the
+/// tip-corner contact, as the seed papers' models; the 2 s CI control's noise
+/// and drift): the two contact laws' mesh harmonics differ by far more than
+/// any concealed effect (acc_y RMS 860 against 237 m/s²), which, fitted as
+/// effects, made a housing resonance at 863 Hz of confidence 0.99 out of
+/// it. The contact law is calibrated instead: conjugate, and no finding.
+#[test]
+fn conjugate_control_calibrates_the_contact_law_and_has_no_finding() {
+    let rig18 = geartwin::scene::load(Path::new("assets/recordings/rig_a_lumped18.urdf")).unwrap();
+    let rig6 = geartwin::scene::load(Path::new("scenes/rig_a.urdf")).unwrap();
+    let case = &ci_cases()[0];
+    let fs = 25_600.0;
+    let clean = clean_run_with_contact(&rig18, case, 2.0, fs, false).unwrap();
+    let rec = recording(&rig18, &clean, case, fs).unwrap();
+    let d = diagnose(&rig6, &rec, &DiagnoseOptions::default(), &|_| {}).unwrap();
+    for f in &d.findings {
+        assert!(f.confidence < CONTROL_CONFIDENCE, "control finding {:?}", f.effect);
+    }
+    let contact = d.calibration.iter().find(|c| c.parameter == "tip_corner_contact");
+    assert_eq!(contact.map(|c| c.fitted), Some(0.0), "calibration {:?}", d.calibration);
 }
 
 /// The shipped 4 s pinion eccentricity (6 µm at 40° from tooth 0 towards
@@ -338,9 +360,14 @@ fn parameter_error(truth: &Effect, found: &Effect) -> Option<f64> {
     }
 }
 
-fn diagnose_case(rig18: &geartwin::scene::Rig, rig6: &geartwin::scene::Rig, case: &Case) -> (Diagnosis, f64) {
+fn diagnose_case(
+    rig18: &geartwin::scene::Rig,
+    rig6: &geartwin::scene::Rig,
+    case: &Case,
+    corner_contact: bool,
+) -> (Diagnosis, f64) {
     let fs = 25_600.0;
-    let clean = clean_run(rig18, case, 4.0, fs).unwrap();
+    let clean = clean_run_with_contact(rig18, case, 4.0, fs, corner_contact).unwrap();
     let rec = recording(rig18, &clean, case, fs).unwrap();
     let t = std::time::Instant::now();
     let d = diagnose(rig6, &rec, &DiagnoseOptions::default(), &|_| {}).unwrap();
@@ -355,25 +382,53 @@ fn diagnose_case(rig18: &geartwin::scene::Rig, rig6: &geartwin::scene::Rig, case
 #[test]
 #[ignore = "minutes: generates and diagnoses the 4 s concealed cases"]
 fn concealed_cases_are_diagnosed() {
+    // What is claimed with the accelerations sampled as interval means
+    // (README table): every single-effect case but the pit, and both effects
+    // of the two-effect case.
+    let claimed: Vec<&str> = SINGLE_EFFECT_CLAIMED
+        .into_iter()
+        .chain(["eccentricity_and_crack"])
+        .collect();
+    proof(true, &claimed);
+}
+
+/// The same cases from a generator with conjugate contact (lumped18 without
+/// tip-corner contact, as the seed papers' models): the diagnosis calibrates
+/// its contact law to conjugate (`calibrate::calibrate_contact`) and must
+/// meet the same targets (README, second table) on the single-effect cases
+/// (the two-effect case's run-out is 25 % small there).
+#[test]
+#[ignore = "minutes: generates and diagnoses the 4 s concealed cases"]
+fn concealed_cases_from_a_conjugate_generator_are_diagnosed() {
+    proof(false, &SINGLE_EFFECT_CLAIMED);
+}
+
+/// The single-effect cases claimed of both generators: all but the pit's
+/// area (+148 % and +153 %: the two models' pits differ, README).
+const SINGLE_EFFECT_CLAIMED: [&str; 9] = [
+    "eccentricity_pinion",
+    "eccentricity_gear",
+    "support_pinion",
+    "crack_pinion",
+    "breakage_pinion",
+    "housing",
+    "unbalance_pinion",
+    "crack_gear",
+    "friction",
+];
+
+fn proof(corner_contact: bool, claimed: &[&str]) {
     let rig18 = geartwin::scene::load(Path::new("assets/recordings/rig_a_lumped18.urdf")).unwrap();
     let rig6 = geartwin::scene::load(Path::new("scenes/rig_a.urdf")).unwrap();
-    // What is claimed with the accelerations sampled as interval means
-    // (README table).
-    let claimed = [
-        "eccentricity_pinion",
-        "eccentricity_gear",
-        "support_pinion",
-        "crack_pinion",
-        "breakage_pinion",
-        "housing",
-        "unbalance_pinion",
-        "crack_gear",
-        "friction",
-    ];
     let mut failures = Vec::new();
-    println!("| case | true | found first | parameter error | fit before -> after | s |");
+    println!("| case | true | found first | parameter error | fit before -> after | contact | s |");
     for case in cases() {
-        let (d, secs) = diagnose_case(&rig18, &rig6, &case);
+        let (d, secs) = diagnose_case(&rig18, &rig6, &case, corner_contact);
+        let contact = if d.calibration.iter().any(|c| c.parameter == "tip_corner_contact") {
+            "conjugate"
+        } else {
+            "tip-corner"
+        };
         let truth: Vec<String> = case
             .effects
             .iter()
@@ -392,7 +447,7 @@ fn concealed_cases_are_diagnosed() {
             _ => None,
         };
         println!(
-            "| {} | {} | {} | {} | {:.3} -> {:.3} | {secs:.0} |",
+            "| {} | {} | {} | {} | {:.3} -> {:.3} | {contact} | {secs:.0} |",
             case.name,
             if truth.is_empty() {
                 "none".into()
@@ -428,7 +483,23 @@ fn concealed_cases_are_diagnosed() {
         }
         if claimed.contains(&case.name) {
             let within = |e: Option<f64>| e.is_some_and(|e| e.abs() < PARAMETER_TOLERANCE);
-            let ok = (within(err) || within(tied)) && d.fit[1] <= 0.5 * d.fit[0];
+            // One effect: found first (or tied with the first). Several: each
+            // found among the findings (or named as a finding's tied
+            // alternative), the first finding being one of them.
+            let found = if case.effects.len() == 1 {
+                within(err) || within(tied)
+            } else {
+                let named = |t: &Effect| {
+                    d.findings.iter().any(|f| {
+                        within(parameter_error(t, &f.effect))
+                            || f.alternatives.iter().any(|a| within(parameter_error(t, &a.effect)))
+                    })
+                };
+                let first_true =
+                    first.is_some_and(|f| case.effects.iter().any(|t| within(parameter_error(t, &f.effect))));
+                first_true && case.effects.iter().all(named)
+            };
+            let ok = found && d.fit[1] <= 0.5 * d.fit[0];
             if !ok {
                 failures.push(format!(
                     "{}: not found first within 20 % with the fit halved",

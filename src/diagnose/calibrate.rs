@@ -31,7 +31,7 @@ use super::fit::{Evaluated, Evaluator};
 use super::model::ModelSpec;
 use super::objective::delayed_objective;
 use super::sync::{Half, SyncSpectra};
-use super::{Calibrated, DiagnoseError, KEEP_GAIN};
+use super::{Calibrated, DiagnoseError, KEEP_GAIN, KEEP_GAIN_MESH_ONLY};
 
 /// Bound of |τ|, s: half a mesh period of the pinion's first mesh order.
 pub fn delay_bound_s(ev: &Evaluator) -> f64 {
@@ -114,6 +114,54 @@ pub fn calibrate_delay(
         || ev.fit_run_spec(&delayed, Vec::new()),
     );
     Ok((delayed, delay, run?, fit_run?))
+}
+
+/// A delay-calibrated model: its spec, its delay's calibration record, its
+/// run over the whole recording and its run over the fit half.
+pub type Delayed = (ModelSpec, Calibrated, Evaluated, Evaluated);
+
+/// The contact law of the nominal model: tip-corner (extended) contact of the
+/// loaded teeth beyond the path of contact, the default, or conjugate contact
+/// on the path only. Whether loaded teeth touch at their tip corners ahead of
+/// the path depends on what the scene does not say (tip relief removes it: ISO
+/// 21771's profile modifications; Zheng et al. 2022, MMT 175:104958, for
+/// unmodified teeth), and the two laws differ by far more than any concealed
+/// effect in the mesh harmonics 3–8 (rig A, 40 N·m: acc_y RMS 237 against
+/// 860 m/s²; acc_x 48 m/s² against none without friction). So it is chosen
+/// like the stiffness scale, never as a finding: the conjugate model, with
+/// its own acquisition delay, replaces `extended` (the default, already
+/// delay-calibrated) only if it lowers J on the fit half and lowers J on the
+/// held-out half by [`KEEP_GAIN_MESH_ONLY`] (a mesh-harmonic change, judged
+/// by the mesh-only effects' bar). Returns the chosen model and the
+/// calibration records (the delay, and the contact law where it changed).
+pub fn calibrate_contact(ev0: &Evaluator, extended: Delayed) -> Result<(Delayed, Vec<Calibrated>), DiagnoseError> {
+    if !ev0.base.corner_contact {
+        let delay = extended.1.clone();
+        return Ok((extended, vec![delay]));
+    }
+    let mut conjugate_spec = ev0.base.clone();
+    conjugate_spec.corner_contact = false;
+    let ev_c = Evaluator {
+        base: conjugate_spec,
+        ..*ev0
+    };
+    let uncalibrated = ev_c.run_spec(&ev_c.base, Vec::new())?;
+    let conjugate = calibrate_delay(&ev_c, &uncalibrated)?;
+    let (ext_run, conj_run) = (&extended.2, &conjugate.2);
+    if conj_run.j[1] < ext_run.j[1] && ext_run.j[2] - conj_run.j[2] > KEEP_GAIN_MESH_ONLY {
+        let records = vec![
+            conjugate.1.clone(),
+            Calibrated {
+                parameter: "tip_corner_contact".into(),
+                nominal: 1.0,
+                fitted: 0.0,
+                bounds: [0.0, 1.0],
+            },
+        ];
+        return Ok((conjugate, records));
+    }
+    let delay = extended.1.clone();
+    Ok((extended, vec![delay]))
 }
 
 /// Mesh stiffness scale and damping ratio about `ev.base` (whose run is

@@ -219,12 +219,27 @@ impl Normal {
 
 /// The noise-free run of `case` on `rig` (the lumped18 scene).
 pub fn clean_run(rig: &Rig, case: &Case, duration_s: f64, sample_rate_hz: f64) -> Result<SimSignals, DiagnoseError> {
+    clean_run_with_contact(rig, case, duration_s, sample_rate_hz, true)
+}
+
+/// [`clean_run`] with the generator's contact law chosen: tip-corner
+/// (extended) contact of the loaded teeth (`true`, the default) or conjugate
+/// contact on the path of contact only (`false`), as the seed papers' models
+/// and most lumped models outside geartwin have it.
+pub fn clean_run_with_contact(
+    rig: &Rig,
+    case: &Case,
+    duration_s: f64,
+    sample_rate_hz: f64,
+    corner_contact: bool,
+) -> Result<SimSignals, DiagnoseError> {
     let mesh = rig
         .meshes()
         .first()
         .map(|m| m.spec.name.clone())
         .ok_or_else(|| DiagnoseError::Model("the scene has no mesh".into()))?;
     let mut spec = ModelSpec::nominal(rig, &mesh, ModelChoice::Lumped18)?;
+    spec.corner_contact = corner_contact;
     spec.schedule = SpeedSchedule {
         angle_at_zero_rad: 0.0,
         drift: case.drift,

@@ -485,9 +485,11 @@ pub fn diagnose(
     let mut base_fit: Option<Evaluated>;
     let (base_spec, mut calibration, calibrated) = if opts.calibrate {
         progress("calibrating the acquisition delay");
-        let (spec, delay, run, fit_run) = calibrate::calibrate_delay(&ev0, &uncalibrated)?;
+        let extended = calibrate::calibrate_delay(&ev0, &uncalibrated)?;
+        progress("calibrating the contact law (tip-corner or conjugate)");
+        let ((spec, _, run, fit_run), records) = calibrate::calibrate_contact(&ev0, extended)?;
         base_fit = Some(fit_run);
-        (spec, vec![delay], run)
+        (spec, records, run)
     } else {
         base_fit = None;
         (nominal.clone(), Vec::new(), uncalibrated.clone())

@@ -52,6 +52,11 @@ pub struct ModelSpec {
     /// default 0): the acquisition's timing between the tacho edge and the
     /// converters, which no model of the rig holds (see [`super::calibrate`]).
     pub delay_s: f64,
+    /// Tip-corner (extended) contact of the loaded teeth beyond the path of
+    /// contact (`lumped::corner_contact`; default on), or conjugate contact on
+    /// the path only, as the seed papers' models (calibration,
+    /// [`super::calibrate::calibrate_contact`]).
+    pub corner_contact: bool,
 }
 
 /// Scales every gear's Young's modulus, in the meshes and in the gear list
@@ -101,6 +106,7 @@ impl ModelSpec {
             schedule: SpeedSchedule::default(),
             stiffness_scale: 1.0,
             delay_s: 0.0,
+            corner_contact: true,
         })
     }
 
@@ -209,6 +215,9 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped6::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
+                if !self.corner_contact {
+                    m.mesh.set_corner_contact(false);
+                }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -217,6 +226,9 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped8::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
+                if !self.corner_contact {
+                    m.pair.mesh.set_corner_contact(false);
+                }
                 m.pair.set_speed_schedule(self.schedule);
                 m.pair.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -225,6 +237,9 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || lumped12_from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
+                if !self.corner_contact {
+                    m.mesh.set_corner_contact(false);
+                }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -238,6 +253,9 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped18::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
+                if !self.corner_contact {
+                    m.mesh.set_corner_contact(false);
+                }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
