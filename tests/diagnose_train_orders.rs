@@ -101,6 +101,9 @@ fn update_recovers_the_mesh_stiffness_and_the_sensors() {
     );
     let (u, cal) = updated(&truth);
     assert_eq!(cal.stiffness_scale, 1.25, "{cal:#?}");
+    // The truth's contact law (the scene's tip-corner contact), against the
+    // conjugate law on the same grid.
+    assert!(cal.tip_corner_contact, "{cal:#?}");
     // The mesh damping is not identified by the mesh harmonics when every
     // channel's mount damping is free as well: measured, 0.035 fits this
     // recording of the true 0.07 to 0.43 dB RMS, within its noise. It is not

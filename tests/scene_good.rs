@@ -69,6 +69,29 @@ fn rig_a_mesh_is_standard_and_healthy() {
     assert!(close(m.spec.damping_ratio, 0.07));
     assert!(m.friction_coefficient.is_none());
     assert!(m.spec.pinion_faults.is_healthy() && m.spec.gear_faults.is_healthy());
+    // No `contact` attribute: the tip-corner contact of unmodified teeth.
+    assert!(m.tip_corner_contact);
+}
+
+/// `<mesh contact="conjugate">` reaches the lumped models: their mesh has no
+/// tip-corner contact, as with `--no-corner-contact`.
+#[test]
+fn a_conjugate_mesh_reaches_the_lumped_model() {
+    let path = repo("scenes/rig_a.urdf");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let edited = text.replacen(
+        "damping_ratio=\"0.07\"",
+        "damping_ratio=\"0.07\" contact=\"conjugate\"",
+        1,
+    );
+    assert_ne!(edited, text, "rig A's mesh has damping_ratio=\"0.07\"");
+    let rig = scene::load_str(&edited, &path).unwrap();
+    assert!(!rig.mesh("main").unwrap().tip_corner_contact);
+    let tvms = geartwin::stiffness::TvmsOptions::default();
+    let conjugate = geartwin::lumped::Lumped6::from_rig(&rig, "main", &tvms).unwrap();
+    assert!(!conjugate.mesh.corner_contact());
+    let default = geartwin::lumped::Lumped6::from_rig(&rig_a(), "main", &tvms).unwrap();
+    assert!(default.mesh.corner_contact());
 }
 
 #[test]

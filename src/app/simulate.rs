@@ -146,7 +146,9 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
     match args.model {
         ModelKind::Lumped6 => {
             let mut model = Lumped6::from_rig_with(&rig, &mesh, &tvms, args.mesh_geometry).with_context(ctx)?;
-            model.mesh.set_corner_contact(args.corner_contact);
+            if !args.corner_contact {
+                model.mesh.set_corner_contact(false);
+            }
             run_model(&model, &rig, &mesh, args)
         }
         ModelKind::Lumped8 => {
@@ -156,12 +158,16 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 .pair
                 .set_mesh_geometry(args.mesh_geometry, spec, &tvms)
                 .with_context(ctx)?;
-            model.pair.mesh.set_corner_contact(args.corner_contact);
+            if !args.corner_contact {
+                model.pair.mesh.set_corner_contact(false);
+            }
             run_model(&model, &rig, &mesh, args)
         }
         ModelKind::Lumped12 => {
             let mut model = lumped12_from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
-            model.mesh.set_corner_contact(args.corner_contact);
+            if !args.corner_contact {
+                model.mesh.set_corner_contact(false);
+            }
             run_model(&model, &rig, &mesh, args)
         }
         // A train of several meshes: the train's contact model; one mesh: the pair's.
@@ -173,7 +179,9 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
             }
             let ctx = || format!("model train of {}", args.scene.display());
             let mut model = LumpedTrain::from_rig(&rig, &tvms).with_context(ctx)?;
-            model.set_corner_contact(args.corner_contact);
+            if !args.corner_contact {
+                model.set_corner_contact(false);
+            }
             run_model(&model, &rig, &mesh, args)
         }
         ModelKind::Lumped18 => {
@@ -184,7 +192,9 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 ..tvms
             };
             let mut model = Lumped18::from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
-            model.mesh.set_corner_contact(args.corner_contact);
+            if !args.corner_contact {
+                model.mesh.set_corner_contact(false);
+            }
             run_model(&model, &rig, &mesh, args)
         }
     }
@@ -322,8 +332,10 @@ fn report(sim: &Simulation, rig: &Rig, args: &SimulateArgs, wall: f64, out: &mut
 
 /// `--model contact`: the rapier model with the exact-flank tooth contact.
 fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
+    // The scene's contact law (`<mesh contact=…>`), unless the flag turns the corners off.
+    let scene_corners = rig.mesh(mesh).is_none_or(|m| m.tip_corner_contact);
     let options = ContactOptions {
-        corner_contact: args.corner_contact,
+        corner_contact: args.corner_contact && scene_corners,
         ..ContactOptions::default()
     };
     let model = ContactModel::from_rig(rig, mesh, options)
@@ -369,8 +381,9 @@ fn run_contact_train(rig: &Rig, args: &SimulateArgs) -> Result<String> {
             args.scene.display()
         );
     }
+    let scene_corners = rig.meshes().iter().all(|m| m.tip_corner_contact);
     let options = ContactOptions {
-        corner_contact: args.corner_contact,
+        corner_contact: args.corner_contact && scene_corners,
         ..ContactOptions::default()
     };
     let model = ContactTrain::from_rig(rig, options)

@@ -57,6 +57,12 @@ pub fn run(args: &UpdateArgs) -> Result<String> {
     let new_text = edit_train(&text, cal)?;
     let reloaded = scene::load_str(&new_text, &args.scene).context("the updated scene does not load")?;
     for m in reloaded.meshes() {
+        if m.tip_corner_contact != cal.tip_corner_contact {
+            return Err(anyhow!(
+                "the updated scene's mesh `{}` did not take the contact law",
+                m.spec.name
+            ));
+        }
         if (m.spec.damping_ratio - cal.mesh_damping_ratio).abs() > 1e-12 {
             return Err(anyhow!(
                 "the updated scene's mesh `{}` did not take the damping ratio",
@@ -143,8 +149,15 @@ fn report(args: &UpdateArgs, u: &train_fit::Updated, checks: &[CheckFit]) -> Str
     );
     let _ = writeln!(
         s,
-        "mesh stiffness scale {} (gears' Young's modulus), bearing stiffness scale {}, mesh damping ratio {}",
-        c.stiffness_scale, c.support_scale, c.mesh_damping_ratio
+        "mesh stiffness scale {} (gears' Young's modulus), bearing stiffness scale {}, mesh damping ratio {}, {} contact",
+        c.stiffness_scale,
+        c.support_scale,
+        c.mesh_damping_ratio,
+        if c.tip_corner_contact {
+            "tip-corner"
+        } else {
+            "conjugate"
+        }
     );
     for ch in &c.channels {
         let mount = match (ch.mount_frequency_hz, ch.mount_damping_ratio) {
@@ -173,7 +186,7 @@ fn report(args: &UpdateArgs, u: &train_fit::Updated, checks: &[CheckFit]) -> Str
     s
 }
 
-/// The scene text with every `<mesh>`'s `damping_ratio` set, every gear
+/// The scene text with every `<mesh>`'s `damping_ratio` and `contact` law set, every gear
 /// `<material>`'s `youngs_modulus` and every linear `<bearing>`'s stiffness
 /// (`kx`, `ky`, its `<stiffness_matrix>`) scaled as `cal` says; every other
 /// byte unchanged.
@@ -194,6 +207,20 @@ pub fn edit_train(text: &str, cal: &TrainCalibration) -> Result<String> {
                 )
             })?;
             edits.push((a.range_value(), format!("{}", cal.mesh_damping_ratio)));
+            let law = if cal.tip_corner_contact {
+                "tip_corner"
+            } else {
+                "conjugate"
+            };
+            match node.attributes().find(|c| c.name() == "contact") {
+                Some(c) => edits.push((c.range_value(), law.to_string())),
+                // After the damping ratio's closing quote.
+                None if !cal.tip_corner_contact => {
+                    let at = a.range_value().end + 1;
+                    edits.push((at..at, format!(" contact=\"{law}\"")));
+                }
+                None => {}
+            }
         }
         if node.has_tag_name("material") && parent_is("gear") {
             if let Some(a) = node.attributes().find(|a| a.name() == "youngs_modulus") {

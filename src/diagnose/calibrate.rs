@@ -128,40 +128,38 @@ pub type Delayed = (ModelSpec, Calibrated, Evaluated, Evaluated);
 /// unmodified teeth), and the two laws differ by far more than any concealed
 /// effect in the mesh harmonics 3–8 (rig A, 40 N·m: acc_y RMS 237 against
 /// 860 m/s²; acc_x 48 m/s² against none without friction). So it is chosen
-/// like the stiffness scale, never as a finding: the conjugate model, with
-/// its own acquisition delay, replaces `extended` (the default, already
+/// like the stiffness scale, never as a finding: the other law than the
+/// scene's (`<mesh contact=…>`, tip-corner by default), with its own
+/// acquisition delay, replaces `nominal` (the scene's, already
 /// delay-calibrated) only if it lowers J on the fit half and lowers J on the
 /// held-out half by [`KEEP_GAIN_MESH_ONLY`] (a mesh-harmonic change, judged
 /// by the mesh-only effects' bar). Returns the chosen model and the
 /// calibration records (the delay, and the contact law where it changed).
-pub fn calibrate_contact(ev0: &Evaluator, extended: Delayed) -> Result<(Delayed, Vec<Calibrated>), DiagnoseError> {
-    if !ev0.base.corner_contact {
-        let delay = extended.1.clone();
-        return Ok((extended, vec![delay]));
-    }
-    let mut conjugate_spec = ev0.base.clone();
-    conjugate_spec.corner_contact = false;
-    let ev_c = Evaluator {
-        base: conjugate_spec,
+pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<(Delayed, Vec<Calibrated>), DiagnoseError> {
+    let mut other_spec = ev0.base.clone();
+    other_spec.corner_contact = !ev0.base.corner_contact;
+    let ev_o = Evaluator {
+        base: other_spec,
         ..*ev0
     };
-    let uncalibrated = ev_c.run_spec(&ev_c.base, Vec::new())?;
-    let conjugate = calibrate_delay(&ev_c, &uncalibrated)?;
-    let (ext_run, conj_run) = (&extended.2, &conjugate.2);
-    if conj_run.j[1] < ext_run.j[1] && ext_run.j[2] - conj_run.j[2] > KEEP_GAIN_MESH_ONLY {
+    let uncalibrated = ev_o.run_spec(&ev_o.base, Vec::new())?;
+    let other = calibrate_delay(&ev_o, &uncalibrated)?;
+    let (nom_run, other_run) = (&nominal.2, &other.2);
+    if other_run.j[1] < nom_run.j[1] && nom_run.j[2] - other_run.j[2] > KEEP_GAIN_MESH_ONLY {
+        let law = |on: bool| if on { 1.0 } else { 0.0 };
         let records = vec![
-            conjugate.1.clone(),
+            other.1.clone(),
             Calibrated {
                 parameter: "tip_corner_contact".into(),
-                nominal: 1.0,
-                fitted: 0.0,
+                nominal: law(ev0.base.corner_contact),
+                fitted: law(ev_o.base.corner_contact),
                 bounds: [0.0, 1.0],
             },
         ];
-        return Ok((conjugate, records));
+        return Ok((other, records));
     }
-    let delay = extended.1.clone();
-    Ok((extended, vec![delay]))
+    let delay = nominal.1.clone();
+    Ok((nominal, vec![delay]))
 }
 
 /// Mesh stiffness scale and damping ratio about `ev.base` (whose run is

@@ -53,9 +53,10 @@ pub struct ModelSpec {
     /// converters, which no model of the rig holds (see [`super::calibrate`]).
     pub delay_s: f64,
     /// Tip-corner (extended) contact of the loaded teeth beyond the path of
-    /// contact (`lumped::corner_contact`; default on), or conjugate contact on
-    /// the path only, as the seed papers' models (calibration,
-    /// [`super::calibrate::calibrate_contact`]).
+    /// contact (`lumped::corner_contact`), or conjugate contact on the path
+    /// only, as the seed papers' models: the scene's `<mesh contact=…>`
+    /// (tip-corner by default), calibrated by
+    /// [`super::calibrate::calibrate_contact`].
     pub corner_contact: bool,
 }
 
@@ -106,7 +107,7 @@ impl ModelSpec {
             schedule: SpeedSchedule::default(),
             stiffness_scale: 1.0,
             delay_s: 0.0,
-            corner_contact: true,
+            corner_contact: rig.mesh(mesh).is_none_or(|m| m.tip_corner_contact),
         })
     }
 

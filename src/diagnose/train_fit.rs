@@ -8,8 +8,10 @@
 //!   ([`HousingSensor`]: f_h, ζ_h), whose transmissibility multiplies the
 //!   model's line amplitudes (exact for line spectra of a linear mount);
 //! - for the whole train, the scales of the analytic mesh stiffness and of
-//!   the bearings' stiffness and the mesh damping ratio (what the replica
-//!   holds uncertain), on a grid, each point a simulation;
+//!   the bearings' stiffness, the mesh damping ratio and the contact law
+//!   (tip-corner or conjugate, `<mesh contact=…>`: whether the teeth have a
+//!   tip relief is not known) — what the replica holds uncertain — on a grid,
+//!   each point a simulation;
 //!
 //! minimising the mesh-line error over the mesh harmonics
 //! ```text
@@ -121,6 +123,10 @@ pub struct TrainCalibration {
     /// Scale of every bearing's stiffness (written into the scene).
     #[serde(default = "one")]
     pub support_scale: f64,
+    /// The meshes' contact law: tip-corner contact (true, the default) or
+    /// conjugate (written into the scene as `<mesh contact="conjugate">`).
+    #[serde(default = "yes")]
+    pub tip_corner_contact: bool,
     /// Per channel.
     pub channels: Vec<ChannelCalibration>,
     /// The healthy recording's shaft levels.
@@ -133,6 +139,10 @@ fn one() -> f64 {
     1.0
 }
 
+fn yes() -> bool {
+    true
+}
+
 /// The parameters of the train model that updating fits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Adjustment {
@@ -142,6 +152,8 @@ pub struct Adjustment {
     pub mesh_damping_ratio: Option<f64>,
     /// Scale of every linear bearing's stiffness.
     pub support_scale: f64,
+    /// Every mesh's contact law: tip-corner contact or not (None: the scene's).
+    pub tip_corner_contact: Option<bool>,
 }
 
 impl Default for Adjustment {
@@ -150,6 +162,7 @@ impl Default for Adjustment {
             stiffness_scale: 1.0,
             mesh_damping_ratio: None,
             support_scale: 1.0,
+            tip_corner_contact: None,
         }
     }
 }
@@ -161,6 +174,7 @@ impl TrainCalibration {
             stiffness_scale: self.stiffness_scale,
             mesh_damping_ratio: Some(self.mesh_damping_ratio),
             support_scale: self.support_scale,
+            tip_corner_contact: Some(self.tip_corner_contact),
         }
     }
 }
@@ -171,6 +185,7 @@ pub fn adjusted_rig(rig: &Rig, adj: Adjustment) -> Rig {
         stiffness_scale,
         mesh_damping_ratio,
         support_scale,
+        tip_corner_contact,
     } = adj;
     let mut rig = rig.clone();
     for b in &mut rig.bearings {
@@ -182,6 +197,11 @@ pub fn adjusted_rig(rig: &Rig, adj: Adjustment) -> Rig {
     if let Some(z) = mesh_damping_ratio {
         for m in &mut rig.meshes {
             m.spec.damping_ratio = z;
+        }
+    }
+    if let Some(on) = tip_corner_contact {
+        for m in &mut rig.meshes {
+            m.tip_corner_contact = on;
         }
     }
     rig
@@ -563,16 +583,19 @@ pub fn update(
         .iter()
         .flat_map(|s| {
             SUPPORT_SCALES.iter().flat_map(move |k| {
-                MESH_DAMPING.iter().map(move |z| Adjustment {
-                    stiffness_scale: *s,
-                    mesh_damping_ratio: Some(*z),
-                    support_scale: *k,
+                MESH_DAMPING.iter().flat_map(move |z| {
+                    [true, false].map(|c| Adjustment {
+                        stiffness_scale: *s,
+                        mesh_damping_ratio: Some(*z),
+                        support_scale: *k,
+                        tip_corner_contact: Some(c),
+                    })
                 })
             })
         })
         .collect();
     progress(&format!(
-        "nominal model: {:.2} dB RMS on the mesh lines (gains only); fitting {} models (mesh stiffness × support stiffness × mesh damping) and each channel's mount",
+        "nominal model: {:.2} dB RMS on the mesh lines (gains only); fitting {} models (mesh stiffness × support stiffness × mesh damping × contact law) and each channel's mount",
         j_nominal.sqrt(),
         grid.len()
     ));
@@ -593,10 +616,15 @@ pub fn update(
     }
     let (adj, channels, j, best_picture) = best.expect("the grid is not empty");
     progress(&format!(
-        "best: mesh stiffness ×{}, supports ×{}, mesh damping {:?}: {:.2} dB RMS",
+        "best: mesh stiffness ×{}, supports ×{}, mesh damping {:?}, {} contact: {:.2} dB RMS",
         adj.stiffness_scale,
         adj.support_scale,
         adj.mesh_damping_ratio,
+        if adj.tip_corner_contact == Some(false) {
+            "conjugate"
+        } else {
+            "tip-corner"
+        },
         j.sqrt()
     ));
     let mut levels = vec![baseline_levels(&layout, &pic, Blocks::Whole)];
@@ -614,6 +642,7 @@ pub fn update(
             stiffness_scale: adj.stiffness_scale,
             mesh_damping_ratio: adj.mesh_damping_ratio.unwrap_or(0.0),
             support_scale: adj.support_scale,
+            tip_corner_contact: adj.tip_corner_contact.unwrap_or(true),
             channels,
             baseline,
             fit_db: [j_nominal.sqrt(), j.sqrt()],

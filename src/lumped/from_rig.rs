@@ -129,7 +129,10 @@ fn ball_bearings_of(rig: &Rig, mesh: &Mesh) -> Result<[Vec<BallBearing>; 2], Lum
 pub(crate) fn mesh_element(mesh: &Mesh, tvms: &TvmsOptions) -> Result<(MeshStiffness, MeshParams), LumpedError> {
     let ms = MeshStiffness::new(&mesh.spec, tvms)?;
     let alpha_w = ms.geometry.working_pressure_angle_rad;
-    let params = MeshParams::from_mesh_spec(&mesh.spec, alpha_w, mesh.friction_coefficient);
+    let params = MeshParams {
+        corner_contact: mesh.tip_corner_contact,
+        ..MeshParams::from_mesh_spec(&mesh.spec, alpha_w, mesh.friction_coefficient)
+    };
     Ok((ms, params))
 }
 

@@ -45,6 +45,7 @@ pub(crate) struct MeshElem {
     pub backlash_m: f64,
     pub damping_ratio: f64,
     pub friction_coefficient: Option<f64>,
+    pub tip_corner_contact: bool,
 }
 
 /// A `<bearing>` as written; `support` is the raw `housing` attribute.
@@ -130,6 +131,7 @@ pub(crate) fn mesh(el: &Elem) -> Result<MeshElem> {
         centre_distance_m: el.opt_positive("centre_distance", D::Length)?,
         backlash_m: el.non_negative_or("backlash", D::Length, 0.0)?,
         damping_ratio: el.non_negative_or("damping_ratio", D::Dimensionless, 0.07)?,
+        tip_corner_contact: el.keyword("contact", &["tip_corner", "conjugate"], Some("tip_corner"))? == "tip_corner",
         friction_coefficient: match el.opt_quantity("friction_coefficient", D::Dimensionless)? {
             None => None,
             Some(f) if (0.0..=1.0).contains(&f) => Some(f),

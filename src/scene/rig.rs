@@ -78,6 +78,13 @@ pub struct Mesh {
     /// Coulomb coefficient of sliding friction between the teeth, dimensionless;
     /// `None` when the scene gives none (frictionless).
     pub friction_coefficient: Option<f64>,
+    /// The mesh's contact law (`<mesh contact="tip_corner|conjugate">`, default
+    /// `tip_corner`): loaded teeth also touch at their tip corners just beyond
+    /// the path of contact, as unmodified teeth do (`lumped::corner_contact`),
+    /// or only on the path, as teeth whose tip relief takes the corner out of
+    /// contact (and the seed papers' models). `--no-corner-contact` turns it
+    /// off whatever the scene says.
+    pub tip_corner_contact: bool,
 }
 
 /// One cylindrical segment of a stepped shaft (seed 001 Table I).

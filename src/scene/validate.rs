@@ -39,6 +39,7 @@ fn allowed_attrs(tag: &str) -> &'static [&'static str] {
             "backlash",
             "damping_ratio",
             "friction_coefficient",
+            "contact",
         ],
         "shaft" => &["name", "link", "start"],
         "bearing" => &["name", "link", "housing", "position", "kx", "ky", "cx", "cy"],
@@ -239,6 +240,7 @@ pub(crate) fn build(block: Node, file: &Path, urdf: UrdfPart) -> Result<Rig> {
                 gear_faults: faults[ig].clone(),
             },
             friction_coefficient: m.friction_coefficient,
+            tip_corner_contact: m.tip_corner_contact,
         });
     }
 
