@@ -33,9 +33,14 @@ fn tvms_writes_csv_png_and_json_summary() {
         "single_pair_max_n_per_m",
         "static_te_mean_um",
         "static_te_peak_to_peak_um",
+        "tip_corner_static_te_mean_um",
+        "tip_corner_static_te_peak_to_peak_um",
     ] {
         assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key} missing in {v}");
     }
+    // The corner pairs share the load: a lower static TE than the conjugate
+    // law's (tests/lumped_static_te.rs checks its value against lumped6).
+    assert!(v["tip_corner_static_te_mean_um"].as_f64() < v["static_te_mean_um"].as_f64());
     // Rig A ε_α = 1.712 (sheet), and the cracked scene sweeps a pinion revolution.
     assert!((v["contact_ratio"].as_f64().unwrap() - 1.712).abs() < 0.002);
     assert!((v["span_rad"].as_f64().unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-9);
@@ -43,6 +48,7 @@ fn tvms_writes_csv_png_and_json_summary() {
     let steps = v["steps"].as_u64().unwrap() as usize;
     assert_eq!(text.lines().count(), steps + 1);
     assert!(text.starts_with("angle_rad,angle_deg,mesh_stiffness_n_per_m"));
+    assert!(text.lines().next().unwrap().contains(",tip_corner_static_te_um,"));
     let png_bytes = std::fs::read(&png).unwrap();
     assert_eq!(&png_bytes[1..4], b"PNG");
 }

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 
 use crate::gear::{MeshSpec, ToothFaults};
+use crate::lumped::{MeshCoupling, StiffnessSource};
 use crate::plot::{stacked_panels, Panel, Series};
 use crate::scene::{self, Rig};
 use crate::stiffness::sweep::{sweep, Sweep};
@@ -87,9 +88,26 @@ pub fn run(args: &TvmsArgs) -> Result<String> {
     }
     let result = sweep(&faulty, torque, 0.0, span, steps);
     let reference = sweep(&healthy, torque, 0.0, span, steps);
+    // The static TE with the tip-corner contact of the lumped models' default
+    // (`MeshCoupling::static_transmission_error_m`): the pairs just beyond
+    // the path share the load, which the TVMS sweep's conjugate law leaves out.
+    let coupling = MeshCoupling::new(
+        StiffnessSource::Tvms(Box::new(faulty.clone())),
+        0.0,
+        1.0,
+        0.0,
+        None,
+        1.0,
+    );
+    let corner_te: Vec<Option<f64>> = result
+        .rows
+        .iter()
+        .map(|r| coupling.static_transmission_error_m(r.angle_rad, torque))
+        .collect();
+    let corner_stats = te_stats_um(&corner_te);
 
     if let Some(path) = &args.out {
-        let text = csv_text(&result, &reference);
+        let text = csv_text(&result, &reference, &corner_te);
         crate::atomic::write_atomic(path, text.as_bytes())
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
@@ -108,6 +126,10 @@ pub fn run(args: &TvmsArgs) -> Result<String> {
         value["mesh"] = serde_json::Value::String(mesh.name.clone());
         value["scene"] = serde_json::Value::String(args.scene.display().to_string());
         value["healthy"] = serde_json::to_value(&reference.summary)?;
+        if let Some((mean, pp)) = corner_stats {
+            value["tip_corner_static_te_mean_um"] = mean.into();
+            value["tip_corner_static_te_peak_to_peak_um"] = pp.into();
+        }
         out = serde_json::to_string_pretty(&value)?;
     } else {
         let s = &result.summary;
@@ -124,6 +146,12 @@ pub fn run(args: &TvmsArgs) -> Result<String> {
             "  static TE at {:.2} N·m  mean {:.4} µm  peak-to-peak {:.4} µm",
             s.pinion_torque_nm, s.static_te_mean_um, s.static_te_peak_to_peak_um
         );
+        if let Some((mean, pp)) = corner_stats {
+            let _ = writeln!(
+                out,
+                "  with tip-corner contact  mean {mean:.4} µm  peak-to-peak {pp:.4} µm (the lumped models' default)"
+            );
+        }
         let _ = writeln!(
             out,
             "  slices {}  steps {}  span {:.4} rad",
@@ -190,10 +218,23 @@ pub fn pinion_torque_nm(rig: &Rig, mesh: &str) -> Result<f64> {
     )
 }
 
-fn csv_text(result: &Sweep, reference: &Sweep) -> String {
+/// Mean and peak-to-peak of the defined values of `te` (m), in µm.
+fn te_stats_um(te: &[Option<f64>]) -> Option<(f64, f64)> {
+    let v: Vec<f64> = te.iter().flatten().map(|x| x * 1e6).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    Some((mean, hi - lo))
+}
+
+fn csv_text(result: &Sweep, reference: &Sweep, corner_te: &[Option<f64>]) -> String {
     let slots = result.rows.iter().map(|r| r.pairs.len()).max().unwrap_or(0);
     let mut s = String::from(
-        "angle_rad,angle_deg,mesh_stiffness_n_per_m,healthy_stiffness_n_per_m,static_te_um,healthy_static_te_um,unloaded_te_um,pairs",
+        "angle_rad,angle_deg,mesh_stiffness_n_per_m,healthy_stiffness_n_per_m,static_te_um,healthy_static_te_um,unloaded_te_um,tip_corner_static_te_um,pairs",
     );
     for k in 1..=slots {
         for col in [
@@ -211,10 +252,10 @@ fn csv_text(result: &Sweep, reference: &Sweep) -> String {
     }
     s.push('\n');
     let um = |v: Option<f64>| v.map(|x| format!("{:.6}", x * 1e6)).unwrap_or_default();
-    for (row, h) in result.rows.iter().zip(&reference.rows) {
+    for ((row, h), corner) in result.rows.iter().zip(&reference.rows).zip(corner_te) {
         let _ = write!(
             s,
-            "{:.9},{:.6},{:.6e},{:.6e},{},{},{:.6},{}",
+            "{:.9},{:.6},{:.6e},{:.6e},{},{},{:.6},{},{}",
             row.angle_rad,
             row.angle_rad.to_degrees(),
             row.stiffness_n_per_m,
@@ -222,6 +263,7 @@ fn csv_text(result: &Sweep, reference: &Sweep) -> String {
             um(row.transmission_error_m),
             um(h.transmission_error_m),
             row.unloaded_te_m * 1e6,
+            um(*corner),
             row.pairs.len()
         );
         for k in 0..slots {

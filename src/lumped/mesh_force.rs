@@ -577,6 +577,51 @@ impl MeshCoupling {
             .map_or(0, |s| s.phase(pinion_angle_rad).floor() as i64)
     }
 
+    /// The static transmission error at pinion angle φ under the pinion torque
+    /// `pinion_torque_nm` (N·m), m: the approach δ = r_bp θ_p of the pinion
+    /// turned against a gear held fixed (rigid supports, no speed) at which
+    /// the mesh balances the torque, r_bp F(δ) − T_c(δ) = T with T_c the
+    /// corner contacts' lever torque ([`MeshLoad::corner_torque_pinion_nm`]).
+    /// With the tip-corner contact off this is the TVMS module's
+    /// `MeshStiffness::loaded_contact` (Σ k_i (δ + e_i) = T / r_bp); with it on,
+    /// the pairs just beyond the path share the load as they do in the
+    /// lumped models' runs. Bisection on δ (the resultant grows with δ), to
+    /// 1e-15 m; None without a positive torque.
+    pub fn static_transmission_error_m(&self, pinion_angle_rad: f64, pinion_torque_nm: f64) -> Option<f64> {
+        if pinion_torque_nm.is_nan() || pinion_torque_nm <= 0.0 {
+            return None;
+        }
+        let mode = self.mode_at(pinion_angle_rad);
+        let residual = |delta_m: f64| {
+            let a = Approach {
+                parts: Some(ApproachParts {
+                    rolling_m: delta_m,
+                    across_m: 0.0,
+                }),
+                ..Approach::planar(delta_m, 0.0)
+            };
+            let m = self.load(pinion_angle_rad, mode, &a);
+            self.pinion_base_radius_m * m.normal_n - m.corner_torque_pinion_nm - pinion_torque_nm
+        };
+        // A bracket: no force at a gap of 1 mm; grow the upper end until the mesh carries T.
+        let (mut lo, mut hi) = (-1e-3, 1e-5);
+        while residual(hi) < 0.0 {
+            hi *= 2.0;
+            if hi > 1.0 {
+                return None;
+            }
+        }
+        while hi - lo > 1e-15 {
+            let mid = 0.5 * (lo + hi);
+            if residual(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(0.5 * (lo + hi))
+    }
+
     /// The switching phase at pinion angle φ (None without switches).
     #[inline]
     pub fn switch_phase(&self, pinion_angle_rad: f64) -> Option<f64> {
