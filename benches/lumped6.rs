@@ -17,7 +17,9 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context, Result};
-use geartwin::lumped::{simulate, IntegratorChoice, Lumped18, Lumped6, LumpedModel, SimOptions, Simulation};
+use geartwin::lumped::{
+    simulate, AccelerationSampling, IntegratorChoice, Lumped18, Lumped6, LumpedModel, SimOptions, Simulation,
+};
 use geartwin::scene::{self, Rig};
 use geartwin::stiffness::TvmsOptions;
 
@@ -165,7 +167,13 @@ fn main() -> Result<()> {
     let args = parse_args()?;
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/rig_a.urdf");
     let rig = scene::load(&path)?;
-    let opts = SimOptions::new(DURATION_S, SAMPLE_RATE_HZ);
+    // Point-sampled accelerations, as the SciPy peer writes them (q̈ at each
+    // sample time): the default interval mean over a 1/25.6 kHz period is a
+    // different signal wherever the mesh force steps (acc_y 68 % apart).
+    let opts = SimOptions {
+        acceleration: AccelerationSampling::Point,
+        ..SimOptions::new(DURATION_S, SAMPLE_RATE_HZ)
+    };
 
     let t0 = Instant::now();
     let mut m6 = Lumped6::from_rig(&rig, "main", &TvmsOptions::default())?;
