@@ -84,6 +84,37 @@ fn conjugate_control_calibrates_the_contact_law_and_has_no_finding() {
     assert_eq!(contact.map(|c| c.fitted), Some(0.0), "calibration {:?}", d.calibration);
 }
 
+/// The other way round: the shipped 2 s control (a tip-corner generator)
+/// diagnosed against rig A's scene marked `<mesh contact="conjugate">`: the
+/// calibration takes the tip-corner law (0 → 1), and nothing is found (a
+/// nominal that could not leave its scene's law found a pinion profile
+/// deviation of 7.5 µm form at confidence 0.99 on a 4 s tip-corner lumped18
+/// control with 10 % noise).
+#[test]
+fn a_conjugate_scene_calibrates_to_the_tip_corner_law_on_a_tip_corner_control() {
+    let path = Path::new("scenes/rig_a.urdf");
+    let text = std::fs::read_to_string(path).unwrap();
+    let edited = text.replacen(
+        "damping_ratio=\"0.07\"",
+        "damping_ratio=\"0.07\" contact=\"conjugate\"",
+        1,
+    );
+    assert_ne!(edited, text);
+    let rig6 = geartwin::scene::load_str(&edited, path).unwrap();
+    let rec = geartwin::record::read(Path::new("assets/recordings/rig_a_control_2s.csv.gz")).unwrap();
+    let d = diagnose(&rig6, &rec, &DiagnoseOptions::default(), &|_| {}).unwrap();
+    for f in &d.findings {
+        assert!(f.confidence < CONTROL_CONFIDENCE, "control finding {:?}", f.effect);
+    }
+    let contact = d.calibration.iter().find(|c| c.parameter == "tip_corner_contact");
+    assert_eq!(
+        contact.map(|c| (c.nominal, c.fitted)),
+        Some((0.0, 1.0)),
+        "calibration {:?}",
+        d.calibration
+    );
+}
+
 /// The shipped 4 s pinion eccentricity (6 µm at 40° from tooth 0 towards
 /// tooth 1, lumped18, 10 % noise, speed drift), diagnosed by lumped6 through the
 /// CLI: found first, size within 20 %, phase within 20° (measured 6.5 µm at

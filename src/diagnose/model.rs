@@ -216,8 +216,8 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped6::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if !self.corner_contact {
-                    m.mesh.set_corner_contact(false);
+                if m.mesh.corner_contact() != self.corner_contact {
+                    m.mesh.set_corner_contact(self.corner_contact);
                 }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
@@ -227,8 +227,8 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped8::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if !self.corner_contact {
-                    m.pair.mesh.set_corner_contact(false);
+                if m.pair.mesh.corner_contact() != self.corner_contact {
+                    m.pair.mesh.set_corner_contact(self.corner_contact);
                 }
                 m.pair.set_speed_schedule(self.schedule);
                 m.pair.unbalance = self.unbalance.clone();
@@ -238,8 +238,8 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || lumped12_from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if !self.corner_contact {
-                    m.mesh.set_corner_contact(false);
+                if m.mesh.corner_contact() != self.corner_contact {
+                    m.mesh.set_corner_contact(self.corner_contact);
                 }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
@@ -254,8 +254,8 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped18::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if !self.corner_contact {
-                    m.mesh.set_corner_contact(false);
+                if m.mesh.corner_contact() != self.corner_contact {
+                    m.mesh.set_corner_contact(self.corner_contact);
                 }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
