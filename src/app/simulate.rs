@@ -113,7 +113,11 @@ pub struct SimulateArgs {
 
 /// Runs the command; returns the text to print.
 pub fn run(args: &SimulateArgs) -> Result<String> {
-    let rig = scene::load(&args.scene)?;
+    let mut rig = scene::load(&args.scene)?;
+    // `--no-corner-contact` overrides the scene's contact law in every model.
+    if !args.corner_contact {
+        rig.set_tip_corner_contact(false);
+    }
     let mesh = match &args.mesh {
         Some(m) => m.clone(),
         None => match rig.meshes().first() {
@@ -145,10 +149,7 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
     }
     match args.model {
         ModelKind::Lumped6 => {
-            let mut model = Lumped6::from_rig_with(&rig, &mesh, &tvms, args.mesh_geometry).with_context(ctx)?;
-            if !args.corner_contact {
-                model.mesh.set_corner_contact(false);
-            }
+            let model = Lumped6::from_rig_with(&rig, &mesh, &tvms, args.mesh_geometry).with_context(ctx)?;
             run_model(&model, &rig, &mesh, args)
         }
         ModelKind::Lumped8 => {
@@ -158,16 +159,10 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 .pair
                 .set_mesh_geometry(args.mesh_geometry, spec, &tvms)
                 .with_context(ctx)?;
-            if !args.corner_contact {
-                model.pair.mesh.set_corner_contact(false);
-            }
             run_model(&model, &rig, &mesh, args)
         }
         ModelKind::Lumped12 => {
-            let mut model = lumped12_from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
-            if !args.corner_contact {
-                model.mesh.set_corner_contact(false);
-            }
+            let model = lumped12_from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
             run_model(&model, &rig, &mesh, args)
         }
         // A train of several meshes: the train's contact model; one mesh: the pair's.
@@ -178,10 +173,7 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 bail!("--rrd: the train model logs no motion yet (its shafts have no single gear pair to place)");
             }
             let ctx = || format!("model train of {}", args.scene.display());
-            let mut model = LumpedTrain::from_rig(&rig, &tvms).with_context(ctx)?;
-            if !args.corner_contact {
-                model.set_corner_contact(false);
-            }
+            let model = LumpedTrain::from_rig(&rig, &tvms).with_context(ctx)?;
             run_model(&model, &rig, &mesh, args)
         }
         ModelKind::Lumped18 => {
@@ -191,10 +183,7 @@ pub fn run(args: &SimulateArgs) -> Result<String> {
                 slices: Some(20),
                 ..tvms
             };
-            let mut model = Lumped18::from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
-            if !args.corner_contact {
-                model.mesh.set_corner_contact(false);
-            }
+            let model = Lumped18::from_rig(&rig, &mesh, &tvms).with_context(ctx)?;
             run_model(&model, &rig, &mesh, args)
         }
     }
@@ -332,10 +321,9 @@ fn report(sim: &Simulation, rig: &Rig, args: &SimulateArgs, wall: f64, out: &mut
 
 /// `--model contact`: the rapier model with the exact-flank tooth contact.
 fn run_contact(rig: &Rig, mesh: &str, args: &SimulateArgs) -> Result<String> {
-    // The scene's contact law (`<mesh contact=…>`), unless the flag turns the corners off.
-    let scene_corners = rig.mesh(mesh).is_none_or(|m| m.tip_corner_contact);
+    // The scene's contact law (`<mesh contact=…>`, `--no-corner-contact` applied).
     let options = ContactOptions {
-        corner_contact: args.corner_contact && scene_corners,
+        corner_contact: rig.mesh(mesh).is_none_or(|m| m.tip_corner_contact),
         ..ContactOptions::default()
     };
     let model = ContactModel::from_rig(rig, mesh, options)
@@ -381,9 +369,8 @@ fn run_contact_train(rig: &Rig, args: &SimulateArgs) -> Result<String> {
             args.scene.display()
         );
     }
-    let scene_corners = rig.meshes().iter().all(|m| m.tip_corner_contact);
     let options = ContactOptions {
-        corner_contact: args.corner_contact && scene_corners,
+        corner_contact: rig.meshes().iter().all(|m| m.tip_corner_contact),
         ..ContactOptions::default()
     };
     let model = ContactTrain::from_rig(rig, options)

@@ -137,7 +137,7 @@ pub type Delayed = (ModelSpec, Calibrated, Evaluated, Evaluated);
 /// calibration records (the delay, and the contact law where it changed).
 pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<(Delayed, Vec<Calibrated>), DiagnoseError> {
     let mut other_spec = ev0.base.clone();
-    other_spec.corner_contact = !ev0.base.corner_contact;
+    other_spec.set_corner_contact(!ev0.base.corner_contact());
     let ev_o = Evaluator {
         base: other_spec,
         ..*ev0
@@ -151,8 +151,8 @@ pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<(Delayed, 
             other.1.clone(),
             Calibrated {
                 parameter: "tip_corner_contact".into(),
-                nominal: law(ev0.base.corner_contact),
-                fitted: law(ev_o.base.corner_contact),
+                nominal: law(ev0.base.corner_contact()),
+                fitted: law(ev_o.base.corner_contact()),
                 bounds: [0.0, 1.0],
             },
         ];

@@ -239,7 +239,7 @@ pub fn clean_run_with_contact(
         .map(|m| m.spec.name.clone())
         .ok_or_else(|| DiagnoseError::Model("the scene has no mesh".into()))?;
     let mut spec = ModelSpec::nominal(rig, &mesh, ModelChoice::Lumped18)?;
-    spec.corner_contact = corner_contact;
+    spec.set_corner_contact(corner_contact);
     spec.schedule = SpeedSchedule {
         angle_at_zero_rad: 0.0,
         drift: case.drift,

@@ -52,12 +52,6 @@ pub struct ModelSpec {
     /// default 0): the acquisition's timing between the tacho edge and the
     /// converters, which no model of the rig holds (see [`super::calibrate`]).
     pub delay_s: f64,
-    /// Tip-corner (extended) contact of the loaded teeth beyond the path of
-    /// contact (`lumped::corner_contact`), or conjugate contact on the path
-    /// only, as the seed papers' models: the scene's `<mesh contact=…>`
-    /// (tip-corner by default), calibrated by
-    /// [`super::calibrate::calibrate_contact`].
-    pub corner_contact: bool,
 }
 
 /// Scales every gear's Young's modulus, in the meshes and in the gear list
@@ -107,7 +101,6 @@ impl ModelSpec {
             schedule: SpeedSchedule::default(),
             stiffness_scale: 1.0,
             delay_s: 0.0,
-            corner_contact: rig.mesh(mesh).is_none_or(|m| m.tip_corner_contact),
         })
     }
 
@@ -168,6 +161,23 @@ impl ModelSpec {
         }
     }
 
+    /// Sets the diagnosed mesh's contact law: tip-corner (extended) contact of
+    /// the loaded teeth beyond the path of contact (`lumped::corner_contact`),
+    /// or conjugate contact on the path only, as the seed papers' models
+    /// (calibration, [`super::calibrate::calibrate_contact`]); the models read
+    /// it from the rig (`<mesh contact=…>`, tip-corner by default).
+    pub fn set_corner_contact(&mut self, on: bool) {
+        if let Ok(i) = self.mesh_index() {
+            self.rig.meshes[i].tip_corner_contact = on;
+        }
+    }
+
+    /// The diagnosed mesh's contact law (true: tip-corner contact).
+    pub fn corner_contact(&self) -> bool {
+        self.mesh_index()
+            .map_or(true, |i| self.rig.meshes[i].tip_corner_contact)
+    }
+
     /// The mesh damping ratio.
     pub fn mesh_damping_ratio(&self) -> f64 {
         self.mesh_index().map_or(0.0, |i| self.rig.meshes[i].spec.damping_ratio)
@@ -216,9 +226,6 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped6::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if m.mesh.corner_contact() != self.corner_contact {
-                    m.mesh.set_corner_contact(self.corner_contact);
-                }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -227,9 +234,6 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped8::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if m.pair.mesh.corner_contact() != self.corner_contact {
-                    m.pair.mesh.set_corner_contact(self.corner_contact);
-                }
                 m.pair.set_speed_schedule(self.schedule);
                 m.pair.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -238,9 +242,6 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || lumped12_from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if m.mesh.corner_contact() != self.corner_contact {
-                    m.mesh.set_corner_contact(self.corner_contact);
-                }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)
@@ -254,9 +255,6 @@ impl ModelSpec {
                 let mut m = super::profile::MODEL_BUILDS
                     .time(0, || Lumped18::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
-                if m.mesh.corner_contact() != self.corner_contact {
-                    m.mesh.set_corner_contact(self.corner_contact);
-                }
                 m.set_speed_schedule(self.schedule);
                 m.unbalance = self.unbalance.clone();
                 self.run(&m, &rig, samples, sample_rate_hz)

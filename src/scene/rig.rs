@@ -343,6 +343,13 @@ impl Rig {
     pub fn meshes(&self) -> &[Mesh] {
         &self.meshes
     }
+    /// Sets every mesh's contact law ([`Mesh::tip_corner_contact`]), as
+    /// `--no-corner-contact` does for a whole run.
+    pub fn set_tip_corner_contact(&mut self, on: bool) {
+        for m in &mut self.meshes {
+            m.tip_corner_contact = on;
+        }
+    }
     /// All shafts.
     pub fn shafts(&self) -> &[Shaft] {
         &self.shafts
