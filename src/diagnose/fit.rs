@@ -363,13 +363,7 @@ pub fn fit_candidate(
             }
         }),
         CandidateKind::Breakage(shaft) => super::breakage::fit_breakage(ev, &residual, shaft, 1e-3, (0.01e-3, 4.4e-3)),
-        CandidateKind::Support(shaft) => {
-            let k0 = ev.base.support_stiffness_n_per_m(shaft)?;
-            golden_log(ev, k0 / 10.0, k0 * 10.0, 10, |k| Effect::SupportStiffness {
-                shaft,
-                k_n_per_m: k,
-            })
-        }
+        CandidateKind::Support(shaft) => support(ev, shaft),
         CandidateKind::Friction => friction(ev),
         CandidateKind::Housing => housing(ev, base),
     }
@@ -505,6 +499,27 @@ fn friction(ev: &Evaluator) -> Result<Evaluated, DiagnoseError> {
     ev.run_with(vec![make(mu)], true, Some(ev.base.delay_s + d))
 }
 
+/// Support stiffness k in [k₀/10, 10 k₀], fitted with the acquisition delay.
+///
+/// A support moves the shaft's lateral mode and so turns the phases of the
+/// mesh lines near it, which the delay calibrated on the nominal model (no
+/// support change) partly absorbs, as it does a housing's or friction's
+/// ([`housing`], [`friction`]). Found on a recording from a model that is not
+/// geartwin's (`tools/foreign_rig_a.py`, pinion supports 6e7 N/m, 10 % noise):
+/// the calibration took 1.8 samples where that model's other cases take
+/// 0.2–0.6, the support fitted behind it at 6.7e7 N/m improved the held-out
+/// half by only 19 (fit half 112), and a housing, whose fit re-fits the
+/// delay, was kept instead (1.85 kHz, ζ 0.2). Each k's run is judged at its
+/// best delay (within the calibration's bound; no extra runs), as friction's;
+/// the last run is at the best pair.
+fn support(ev: &Evaluator, shaft: Shaft) -> Result<Evaluated, DiagnoseError> {
+    let k0 = ev.base.support_stiffness_n_per_m(shaft)?;
+    let make = |k: f64| Effect::SupportStiffness { shaft, k_n_per_m: k };
+    let (k, run) = golden_log_by(ev, k0 / 10.0, k0 * 10.0, 10, make, |e| at_best_delay(ev, &e.sync).0)?;
+    let (_, d) = at_best_delay(ev, &run.sync);
+    ev.run_with(vec![make(k)], true, Some(ev.base.delay_s + d))
+}
+
 /// (J_A, relative delay) of the model picture `s` (run at the base's delay)
 /// at its best acquisition delay: the delay relative to the base's, searched
 /// over the whole calibration range ([`super::calibrate::delay_bound_s`]) on
@@ -518,22 +533,12 @@ fn at_best_delay(ev: &Evaluator, s: &SyncSpectra) -> (f64, f64) {
     (delayed_objective(ev.rec, s, Half::A, d).0, d)
 }
 
-/// Golden-section search of J_A over ln(p) in [lo, hi] with `runs` runs, then
-/// one run at the vertex of the parabola through the best three points (the
-/// golden bracket alone leaves ±0.618^(runs−2) of the log range, ±4 % in k
-/// for support stiffness; J is smooth in ln p near its minimum).
-fn golden_log(
-    ev: &Evaluator,
-    lo: f64,
-    hi: f64,
-    runs: usize,
-    make: impl Fn(f64) -> Effect,
-) -> Result<Evaluated, DiagnoseError> {
-    Ok(golden_log_by(ev, lo, hi, runs, make, |e| e.j[1])?.1)
-}
-
-/// [`golden_log`] with the score of a run given by `score` (J_A for
-/// [`golden_log`]): the best parameter and its run.
+/// Golden-section search over ln(p) in [lo, hi] with `runs` runs of the score
+/// of a run (`score`: J_A, or J_A at the run's best delay), then one run at
+/// the vertex of the parabola through the best three points (the golden
+/// bracket alone leaves ±0.618^(runs−2) of the log range, ±4 % in k for
+/// support stiffness; J is smooth in ln p near its minimum): the best
+/// parameter and its run.
 fn golden_log_by(
     ev: &Evaluator,
     lo: f64,

@@ -12,7 +12,16 @@
 //! Angles: the pinion's unbalance turns with the pinion's nominal angle,
 //! ψ_p = φ(t) + φ_u (counted from x towards y); the gear turns the other way at
 //! z_p/z_g of the pinion's rate, ψ_g = −φ(t) z_p/z_g + φ_u. The vibration θ
-//! (mrad at most) is left out of ψ: it changes F by less than 1e-3 of itself.
+//! is left out of ψ. Its angle is small (mrad at most), but not its second
+//! derivative at the mesh harmonics (session 9, measured on rig A at 40 N·m in
+//! the SciPy model of `tools/foreign_rig_a.py`: the pinion's θ̈ has an RMS of
+//! 6.8e4 rad/s², 1.9 Ω²; 2 Ω θ̇, the vibration's share of ψ̇², 577 rad/s²,
+//! 1.6 % of Ω²). So this force leaves out a tangential U θ̈ at the mesh
+//! harmonics' sidebands that is larger than the centrifugal force itself:
+//! right for an unbalance small beside the mesh forces (ISO G6.3's 7e-6 kg·m:
+//! 0.5 N RMS), not for the concealed case's 0.02 kg·m, which puts the pinion's
+//! mass centre 91 mm off its axis. A model with it couples the body's torsion
+//! and translation through the mass matrix (off-diagonal U terms); left open.
 
 use super::OperatingPoint;
 
