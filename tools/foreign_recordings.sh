@@ -22,7 +22,7 @@ for a in "$@"; do
   esac
 done
 venv="${ROSS_VENV:-/tmp/rossvenv}"
-if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import ross, scipy" 2>/dev/null; then
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import ross, scipy" >/dev/null 2>&1; then
   python3 -m venv "$venv"
   "$venv/bin/pip" install -q --only-binary=:all: --ignore-requires-python \
     ross-rotordynamics==3.0.0 "pint<0.25" "numpy<2.4" "scipy<1.17"
