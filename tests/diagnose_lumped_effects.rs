@@ -55,7 +55,7 @@ fn tacho_follows_the_speed_schedule() {
     let phi0 = -1.0;
     m.set_speed_schedule(SpeedSchedule {
         angle_at_zero_rad: phi0,
-        drift: [a, 0.0, 0.0],
+        drift: [a, 0.0, 0.0, 0.0],
     });
     let fs = 25_600.0;
     let sim = simulate(&m, &SimOptions::new(0.3, fs)).unwrap();

@@ -18,7 +18,7 @@ data sheet alone (shared/rigs/rig_a.md), with none of geartwin's code or tables:
   percent (not geartwin's polynomial drift);
 - effects in their textbook forms: run-out as the kinematic error
   e sin(psi - phi + alpha_w) added to the mesh deflection (no centre-distance
-  change); unbalance as the rotating force m e Omega^2 on the pinion centre; a
+  change; on the gear, -e sin(psi_g - phi - alpha_w)); unbalance as the rotating force m e Omega^2 on the pinion centre; a
   support stiffness other than the sheet's; a localised tooth fault as one
   pinion tooth's pair stiffness scaled by (1 - loss) while it meshes;
 - accelerations: means over each sample period (an integrating front end;
@@ -63,6 +63,7 @@ CASES = {
     "foreign_control_40nm": (40.0, {}, 0.10, 0.003, 1),
     "foreign_control_10nm": (10.0, {}, 0.10, 0.002, 2),
     "foreign_eccentricity_pinion": (40.0, {"eccentricity_um": 6.0, "phase_deg": 40.0}, 0.10, 0.003, 3),
+    "foreign_eccentricity_gear": (40.0, {"gear_eccentricity_um": 6.0, "phase_deg": 200.0}, 0.10, 0.003, 7),
     "foreign_unbalance_pinion": (40.0, {"unbalance_kg_m": 0.02, "phase_deg": 120.0}, 0.02, 0.002, 4),
     "foreign_support_pinion": (40.0, {"pinion_support_n_per_m": 6e7}, 0.10, 0.003, 5),
     "foreign_tooth_pinion": (40.0, {"tooth": 7, "stiffness_loss": 0.3}, 0.10, 0.002, 6),
@@ -127,6 +128,7 @@ class Rig:
         self.t_p, self.t_g = torque_nm, torque_nm * R_BG / R_BP
         self.k_sup_p = effects.get("pinion_support_n_per_m", K_SUP)
         self.ecc = effects.get("eccentricity_um", 0.0) * 1e-6
+        self.ecc_gear = effects.get("gear_eccentricity_um", 0.0) * 1e-6
         self.ecc_phase = math.radians(effects.get("phase_deg", 0.0))
         self.unb = effects.get("unbalance_kg_m", 0.0)
         self.unb_phase = math.radians(effects.get("phase_deg", 0.0))
@@ -160,6 +162,13 @@ class Rig:
         if self.ecc:
             d += self.ecc * math.sin(psi - self.ecc_phase + ALPHA)
             dd += self.ecc * (omega + vtp) * math.cos(psi - self.ecc_phase + ALPHA)
+        if self.ecc_gear:
+            # The gear's offset pushes its flank back along the line of action:
+            # -e sin(psi_g - phi - alpha), psi_g the gear's angle (its tooth 0
+            # taken at the pitch point with the pinion's; phases not compared).
+            psi_g = psi * Z_P / Z_G
+            d -= self.ecc_gear * math.sin(psi_g - self.ecc_phase - ALPHA)
+            dd -= self.ecc_gear * (omega + vtp) * Z_P / Z_G * math.cos(psi_g - self.ecc_phase - ALPHA)
         f = 0.0
         if d > 0:
             k = self.stiffness(psi)

@@ -242,7 +242,7 @@ pub fn clean_run_with_contact(
     spec.set_corner_contact(corner_contact);
     spec.schedule = SpeedSchedule {
         angle_at_zero_rad: 0.0,
-        drift: case.drift,
+        drift: [case.drift[0], case.drift[1], case.drift[2], 0.0],
     };
     for e in &case.effects {
         e.apply(&mut spec)?;

@@ -408,9 +408,19 @@ fn order_sets(samples: &[f64], spr: usize, top: usize) -> [OrderSet; 3] {
     [set(0..n), set(0..half), set(half..n)]
 }
 
-/// Fits the nominal angle φ(t) = φ₀ + Ω t + c₁ t²/2 + c₂ t³/3 + c₃ t⁴/4 to the
-/// pulses (angle 2πk at pulse k) by least squares; returns (Ω, φ₀, [c₁, c₂, c₃]).
-pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 3]), DiagnoseError> {
+/// Fits the nominal angle φ(t) = φ₀ + Ω t + c₁ t²/2 + c₂ t³/3 + c₃ t⁴/4 +
+/// c₄ t⁵/5 to the pulses (angle 2πk at pulse k) by least squares; returns
+/// (Ω, φ₀, [c₁, c₂, c₃, c₄]).
+///
+/// Quintic, since session 9: a drive whose speed wanders as a slow sinusoid
+/// (±0.3 % at 0.18 Hz, 0.73 of a cycle in 4 s; `tools/foreign_rig_a.py`)
+/// leaves a quartic 1.21 samples RMS (3.8 at most) from the pulses, so the
+/// pulses became the recording's clock while the nominal model ran on the
+/// quartic: up to 0.028 rad of pinion angle apart, 5 rad at the 8th mesh
+/// harmonic, and a healthy recording showed the mesh harmonics 13.7 dB
+/// (Z = 63) above the model. A quintic leaves 0.26 samples, the tacho's
+/// quantisation (1/√12).
+pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 4]), DiagnoseError> {
     let n = pulses_s.len();
     if n < 6 {
         return Err(DiagnoseError::Input(format!(
@@ -420,11 +430,11 @@ pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 3]), Diagn
     }
     // Scaled time u = t / T keeps the normal equations well conditioned.
     let tmax = pulses_s[n - 1].max(1e-9);
-    let mut a = nalgebra::DMatrix::<f64>::zeros(n, 5);
+    let mut a = nalgebra::DMatrix::<f64>::zeros(n, 6);
     let mut b = nalgebra::DVector::<f64>::zeros(n);
     for (k, &t) in pulses_s.iter().enumerate() {
         let u = t / tmax;
-        for j in 0..5 {
+        for j in 0..6 {
             a[(k, j)] = u.powi(j as i32);
         }
         b[k] = std::f64::consts::TAU * k as f64;
@@ -433,12 +443,13 @@ pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 3]), Diagn
         .svd(true, true)
         .solve(&b, 1e-12)
         .map_err(|e| DiagnoseError::Input(format!("speed profile fit: {e}")))?;
-    // φ = p0 + p1 u + p2 u² + p3 u³ + p4 u⁴ with u = t/T.
+    // φ = p0 + p1 u + p2 u² + p3 u³ + p4 u⁴ + p5 u⁵ with u = t/T.
     let omega = p[1] / tmax;
     let c1 = 2.0 * p[2] / tmax.powi(2);
     let c2 = 3.0 * p[3] / tmax.powi(3);
     let c3 = 4.0 * p[4] / tmax.powi(4);
-    Ok((omega, p[0], [c1, c2, c3]))
+    let c4 = 5.0 * p[5] / tmax.powi(5);
+    Ok((omega, p[0], [c1, c2, c3, c4]))
 }
 
 /// The pulse times of the fitted speed profile (Ω, φ₀, drift of
@@ -448,10 +459,12 @@ pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 3]), Diagn
 /// late; where the smooth profile explains the pulses to within that, its
 /// pulse times are the better clock (no per-revolution jitter, which would
 /// smear the high orders of the TSA: ±½ sample is ±39° at 5.5 kHz for rig A).
-pub fn profile_pulse_times(pulses_s: &[f64], omega: f64, phi0: f64, drift: [f64; 3]) -> Vec<f64> {
-    let [c1, c2, c3] = drift;
-    let phi = |t: f64| phi0 + omega * t + c1 * t * t / 2.0 + c2 * t.powi(3) / 3.0 + c3 * t.powi(4) / 4.0;
-    let rate = |t: f64| omega + c1 * t + c2 * t * t + c3 * t.powi(3);
+pub fn profile_pulse_times(pulses_s: &[f64], omega: f64, phi0: f64, drift: [f64; 4]) -> Vec<f64> {
+    let [c1, c2, c3, c4] = drift;
+    let phi = |t: f64| {
+        phi0 + omega * t + c1 * t * t / 2.0 + c2 * t.powi(3) / 3.0 + c3 * t.powi(4) / 4.0 + c4 * t.powi(5) / 5.0
+    };
+    let rate = |t: f64| omega + c1 * t + c2 * t * t + c3 * t.powi(3) + c4 * t.powi(4);
     pulses_s
         .iter()
         .enumerate()
@@ -505,11 +518,37 @@ mod tests {
         }
     }
 
+    /// Exact pulse times of a quintic angle (a speed with a t⁴ term) give its
+    /// coefficients back: the fit is exact for the profile family it fits
+    /// (least squares on 120 pulses, 6 unknowns; tolerance: rounding of the
+    /// scaled normal equations, 1e-6 relative on c₄, whose term is 0.4 rad at 4 s).
+    #[test]
+    fn fit_speed_profile_recovers_a_quintic_angle() {
+        let (omega, phi0, drift) = (188.5, -0.3, [0.25, 0.05, -0.01, 0.004]);
+        let rough: Vec<f64> = (0..120)
+            .map(|k| (std::f64::consts::TAU * k as f64 - phi0) / omega)
+            .collect();
+        let exact = profile_pulse_times(&rough, omega, phi0, drift);
+        let (w, p0, c) = fit_speed_profile(&exact).unwrap();
+        assert!((w / omega - 1.0).abs() < 1e-9, "Ω {w}");
+        assert!((p0 - phi0).abs() < 1e-7, "φ₀ {p0}");
+        for (got, want) in c.iter().zip(drift) {
+            assert!(
+                (got - want).abs() < 1e-6 * want.abs().max(0.004),
+                "drift {c:?} against {drift:?}"
+            );
+        }
+    }
+
     #[test]
     fn profile_pulse_times_are_the_roots_of_the_fitted_angle() {
-        let (omega, phi0, drift) = (188.5, 0.2, [0.25, 0.05, -0.01]);
+        let (omega, phi0, drift) = (188.5, 0.2, [0.25, 0.05, -0.01, 0.004]);
         let phi = |t: f64| {
-            phi0 + omega * t + drift[0] * t * t / 2.0 + drift[1] * t.powi(3) / 3.0 + drift[2] * t.powi(4) / 4.0
+            phi0 + omega * t
+                + drift[0] * t * t / 2.0
+                + drift[1] * t.powi(3) / 3.0
+                + drift[2] * t.powi(4) / 4.0
+                + drift[3] * t.powi(5) / 5.0
         };
         // Rough pulse times (as a sample-quantised tacho gives them).
         let rough: Vec<f64> = (0..100)

@@ -235,12 +235,12 @@ pub struct OperatingPoint {
     pub schedule: SpeedSchedule,
 }
 
-/// A prescribed slow speed profile Ω(t) = Ω + c₁ t + c₂ t² + c₃ t³ and the
+/// A prescribed slow speed profile Ω(t) = Ω + c₁ t + c₂ t² + c₃ t³ + c₄ t⁴ and the
 /// nominal angle at t = 0, as a drive's speed drifts over a recording
 /// (`geartwin diagnose` fits it to the recording's tacho).
 ///
 /// The models' coordinates are deviations from the nominal rotation φ(t) =
-/// φ₀ + Ω t + c₁ t²/2 + c₂ t³/3 + c₃ t⁴/4. The reference acceleration φ̈ adds
+/// φ₀ + Ω t + c₁ t²/2 + c₂ t³/3 + c₃ t⁴/4 + c₄ t⁵/5. The reference acceleration φ̈ adds
 /// the inertial forces −φ̈ R_bp M r (r the rigid mode of `governor`) to the
 /// equations; they lie along M r, which is M-orthogonal to every elastic mode,
 /// so the speed regulation takes them up as a rigid lag of φ̈ R_bp / ω_c²
@@ -250,8 +250,8 @@ pub struct OperatingPoint {
 pub struct SpeedSchedule {
     /// Nominal pinion angle at t = 0, rad (default 0: tooth 0 on the pitch point).
     pub angle_at_zero_rad: f64,
-    /// c₁, c₂, c₃ of Ω(t) − Ω, in rad/s², rad/s³, rad/s⁴ (default 0).
-    pub drift: [f64; 3],
+    /// c₁, c₂, c₃, c₄ of Ω(t) − Ω, in rad/s², rad/s³, rad/s⁴, rad/s⁵ (default 0).
+    pub drift: [f64; 4],
 }
 
 impl SpeedSchedule {
@@ -259,7 +259,7 @@ impl SpeedSchedule {
     pub fn linear(drift_rad_per_s2: f64) -> Self {
         SpeedSchedule {
             angle_at_zero_rad: 0.0,
-            drift: [drift_rad_per_s2, 0.0, 0.0],
+            drift: [drift_rad_per_s2, 0.0, 0.0, 0.0],
         }
     }
 }
@@ -278,22 +278,23 @@ impl OperatingPoint {
     /// Nominal pinion angle φ(t), rad (Ω t without a schedule).
     #[inline]
     pub fn nominal_angle_rad(&self, t: f64) -> f64 {
-        let [c1, c2, c3] = self.schedule.drift;
-        self.schedule.angle_at_zero_rad + t * (self.pinion_speed_rad_s + t * (c1 / 2.0 + t * (c2 / 3.0 + t * c3 / 4.0)))
+        let [c1, c2, c3, c4] = self.schedule.drift;
+        self.schedule.angle_at_zero_rad
+            + t * (self.pinion_speed_rad_s + t * (c1 / 2.0 + t * (c2 / 3.0 + t * (c3 / 4.0 + t * c4 / 5.0))))
     }
 
     /// Nominal pinion speed Ω(t), rad/s.
     #[inline]
     pub fn nominal_speed_rad_s(&self, t: f64) -> f64 {
-        let [c1, c2, c3] = self.schedule.drift;
-        self.pinion_speed_rad_s + t * (c1 + t * (c2 + t * c3))
+        let [c1, c2, c3, c4] = self.schedule.drift;
+        self.pinion_speed_rad_s + t * (c1 + t * (c2 + t * (c3 + t * c4)))
     }
 
     /// Nominal angular acceleration Ω̇(t), rad/s².
     #[inline]
     pub fn nominal_acceleration_rad_s2(&self, t: f64) -> f64 {
-        let [c1, c2, c3] = self.schedule.drift;
-        c1 + t * (2.0 * c2 + 3.0 * t * c3)
+        let [c1, c2, c3, c4] = self.schedule.drift;
+        c1 + t * (2.0 * c2 + t * (3.0 * c3 + 4.0 * t * c4))
     }
 
     /// Pinion shaft rate, Hz.
