@@ -3,7 +3,7 @@
 //! align ► compare ► locate ► hypothesise ► fit ► select ► report).
 //!
 //! 1. **align** ([`sync`]): the tacho's pulses give the speed profile (a
-//!    quartic angle fitted to them: [`sync::fit_speed_profile`]); the nominal
+//!    quintic angle fitted to them: [`sync::fit_speed_profile`]); the nominal
 //!    model runs at the recording's torque and on that speed profile, from the
 //!    same angle at t = 0, so its samples fall at the recording's times;
 //! 2. **compare**: both are order-tracked on the recording's clock and averaged

@@ -487,7 +487,7 @@ pub fn profile_pulse_times(pulses_s: &[f64], omega: f64, phi0: f64, drift: [f64;
 mod tests {
     use super::*;
 
-    /// Newton on a quartic from within a sample converges to rounding.
+    /// Newton on a quintic from within a sample converges to rounding.
     const ROOT_TOLERANCE_S: f64 = 1e-12;
 
     /// The tabulated synchronous part against the direct sum of its lines:
