@@ -105,11 +105,12 @@ fn a_foreign_pinion_run_out_is_found_within_20_percent() {
 }
 
 /// Pinion supports at 6e7 N/m instead of the sheet's 1e8: found first or tied,
-/// within 20 % (measured 6.25e7, tied with a housing at 1.85 kHz, ζ 0.2, that
-/// bends the mesh lines alike). Before session 9 the support was fitted behind
-/// the acquisition delay calibrated on the nominal model, which had absorbed
-/// part of its phase (1.8 samples), and lost to the housing (held-out gains
-/// 19 against 207): the support now re-fits the delay, as the housing does.
+/// within 20 % (measured 6.02e7, first, confidence 0.90). Before session 9 the
+/// support was fitted behind the acquisition delay calibrated on the nominal
+/// model, which had absorbed part of its phase (1.8 samples, with the quartic
+/// speed profile's clock error), and lost to a housing at 1.85 kHz (held-out
+/// gains 19 against 207); re-fitting the delay made it a tied second (6.25e7),
+/// the quintic speed profile first.
 #[test]
 fn a_foreign_pinion_support_is_found_within_20_percent() {
     let (r, truth) = diagnose("foreign_support_pinion");

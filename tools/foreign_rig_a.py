@@ -119,7 +119,7 @@ def pinion_stiffness_table(pair_csv, tooth_loss, physical_roll, points_per_mesh=
 class Rig:
     def __init__(self, pair_csv, torque_nm, effects, drift, seed, physical_roll, damping_follows_k=False):
         loss = (effects["tooth"], effects["stiffness_loss"]) if "tooth" in effects else None
-        self.psi_tab, self.k_tab = pinion_stiffness_table(pair_csv, loss, physical_roll)
+        self.k_tab = pinion_stiffness_table(pair_csv, loss, physical_roll)[1]
         self.n_tab = len(self.k_tab)
         healthy = pinion_stiffness_table(pair_csv, None, physical_roll)[1]
         self.k_mean = float(healthy.mean())

@@ -492,11 +492,8 @@ fn localised(
 /// calibration's bound, on the order lines: no extra runs); the last run is
 /// at the best pair.
 fn friction(ev: &Evaluator) -> Result<Evaluated, DiagnoseError> {
-    let make = |mu: f64| Effect::ToothFriction { coefficient: mu };
     // Ten runs close the bracket to ±4 % of μ (seven left ±18 %).
-    let (mu, run) = golden_log_by(ev, 0.005, 0.3, 10, make, |e| at_best_delay(ev, &e.sync).0)?;
-    let (_, d) = at_best_delay(ev, &run.sync);
-    ev.run_with(vec![make(mu)], true, Some(ev.base.delay_s + d))
+    golden_log_with_delay(ev, 0.005, 0.3, |mu| Effect::ToothFriction { coefficient: mu })
 }
 
 /// Support stiffness k in [k₀/10, 10 k₀], fitted with the acquisition delay.
@@ -514,10 +511,24 @@ fn friction(ev: &Evaluator) -> Result<Evaluated, DiagnoseError> {
 /// the last run is at the best pair.
 fn support(ev: &Evaluator, shaft: Shaft) -> Result<Evaluated, DiagnoseError> {
     let k0 = ev.base.support_stiffness_n_per_m(shaft)?;
-    let make = |k: f64| Effect::SupportStiffness { shaft, k_n_per_m: k };
-    let (k, run) = golden_log_by(ev, k0 / 10.0, k0 * 10.0, 10, make, |e| at_best_delay(ev, &e.sync).0)?;
+    golden_log_with_delay(ev, k0 / 10.0, k0 * 10.0, |k| Effect::SupportStiffness {
+        shaft,
+        k_n_per_m: k,
+    })
+}
+
+/// One parameter p in [lo, hi] and the acquisition delay together: ten runs
+/// of [`golden_log_by`] scored at each run's best delay ([`at_best_delay`],
+/// no extra runs), then the fit-half run at the best pair.
+fn golden_log_with_delay(
+    ev: &Evaluator,
+    lo: f64,
+    hi: f64,
+    make: impl Fn(f64) -> Effect,
+) -> Result<Evaluated, DiagnoseError> {
+    let (p, run) = golden_log_by(ev, lo, hi, 10, &make, |e| at_best_delay(ev, &e.sync).0)?;
     let (_, d) = at_best_delay(ev, &run.sync);
-    ev.run_with(vec![make(k)], true, Some(ev.base.delay_s + d))
+    ev.run_with(vec![make(p)], true, Some(ev.base.delay_s + d))
 }
 
 /// (J_A, relative delay) of the model picture `s` (run at the base's delay)

@@ -460,11 +460,12 @@ pub fn fit_speed_profile(pulses_s: &[f64]) -> Result<(f64, f64, [f64; 4]), Diagn
 /// pulse times are the better clock (no per-revolution jitter, which would
 /// smear the high orders of the TSA: ±½ sample is ±39° at 5.5 kHz for rig A).
 pub fn profile_pulse_times(pulses_s: &[f64], omega: f64, phi0: f64, drift: [f64; 4]) -> Vec<f64> {
-    let [c1, c2, c3, c4] = drift;
-    let phi = |t: f64| {
-        phi0 + omega * t + c1 * t * t / 2.0 + c2 * t.powi(3) / 3.0 + c3 * t.powi(4) / 4.0 + c4 * t.powi(5) / 5.0
+    let profile = crate::lumped::SpeedSchedule {
+        angle_at_zero_rad: phi0,
+        drift,
     };
-    let rate = |t: f64| omega + c1 * t + c2 * t * t + c3 * t.powi(3) + c4 * t.powi(4);
+    let phi = |t: f64| profile.angle_rad(omega, t);
+    let rate = |t: f64| profile.speed_rad_s(omega, t);
     pulses_s
         .iter()
         .enumerate()

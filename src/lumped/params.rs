@@ -262,6 +262,27 @@ impl SpeedSchedule {
             drift: [drift_rad_per_s2, 0.0, 0.0, 0.0],
         }
     }
+
+    /// φ(t) = φ₀ + Ω t + c₁ t²/2 + c₂ t³/3 + c₃ t⁴/4 + c₄ t⁵/5, rad, for the base speed Ω (rad/s).
+    #[inline]
+    pub fn angle_rad(&self, omega: f64, t: f64) -> f64 {
+        let [c1, c2, c3, c4] = self.drift;
+        self.angle_at_zero_rad + t * (omega + t * (c1 / 2.0 + t * (c2 / 3.0 + t * (c3 / 4.0 + t * c4 / 5.0))))
+    }
+
+    /// Ω(t) = φ̇(t), rad/s.
+    #[inline]
+    pub fn speed_rad_s(&self, omega: f64, t: f64) -> f64 {
+        let [c1, c2, c3, c4] = self.drift;
+        omega + t * (c1 + t * (c2 + t * (c3 + t * c4)))
+    }
+
+    /// Ω̇(t), rad/s².
+    #[inline]
+    pub fn acceleration_rad_s2(&self, t: f64) -> f64 {
+        let [c1, c2, c3, c4] = self.drift;
+        c1 + t * (2.0 * c2 + t * (3.0 * c3 + 4.0 * t * c4))
+    }
 }
 
 impl OperatingPoint {
@@ -278,23 +299,19 @@ impl OperatingPoint {
     /// Nominal pinion angle φ(t), rad (Ω t without a schedule).
     #[inline]
     pub fn nominal_angle_rad(&self, t: f64) -> f64 {
-        let [c1, c2, c3, c4] = self.schedule.drift;
-        self.schedule.angle_at_zero_rad
-            + t * (self.pinion_speed_rad_s + t * (c1 / 2.0 + t * (c2 / 3.0 + t * (c3 / 4.0 + t * c4 / 5.0))))
+        self.schedule.angle_rad(self.pinion_speed_rad_s, t)
     }
 
     /// Nominal pinion speed Ω(t), rad/s.
     #[inline]
     pub fn nominal_speed_rad_s(&self, t: f64) -> f64 {
-        let [c1, c2, c3, c4] = self.schedule.drift;
-        self.pinion_speed_rad_s + t * (c1 + t * (c2 + t * (c3 + t * c4)))
+        self.schedule.speed_rad_s(self.pinion_speed_rad_s, t)
     }
 
     /// Nominal angular acceleration Ω̇(t), rad/s².
     #[inline]
     pub fn nominal_acceleration_rad_s2(&self, t: f64) -> f64 {
-        let [c1, c2, c3, c4] = self.schedule.drift;
-        c1 + t * (2.0 * c2 + t * (3.0 * c3 + 4.0 * t * c4))
+        self.schedule.acceleration_rad_s2(t)
     }
 
     /// Pinion shaft rate, Hz.
