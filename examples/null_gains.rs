@@ -14,7 +14,7 @@
 use std::collections::BTreeMap;
 
 use geartwin::diagnose::concealed::{clean_run, recording, Case};
-use geartwin::diagnose::{diagnose, DiagnoseOptions, KEEP_GAIN, KEEP_GAIN_LOCALISED, KEEP_GAIN_MESH_ONLY};
+use geartwin::diagnose::{diagnose, DiagnoseOptions, KEEP_GAIN_LOCALISED, KEEP_GAIN_MESH_ONLY, KEEP_GAIN_RUNOUT};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -56,7 +56,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             line.join(", ")
         );
     }
-    println!("largest held-out gain over {n} controls (keep thresholds: {KEEP_GAIN_LOCALISED} localised tooth faults, {KEEP_GAIN} run-out and unbalance, {KEEP_GAIN_MESH_ONLY} mesh-only):");
+    println!("largest held-out gain over {n} controls (keep thresholds: {KEEP_GAIN_LOCALISED} localised tooth faults, {KEEP_GAIN_RUNOUT} run-out and unbalance, {KEEP_GAIN_MESH_ONLY} mesh-only):");
     for (kind, g) in &worst {
         println!("  {kind}: {g:.2}");
     }

@@ -20,7 +20,7 @@
 //!    parameters on half A of the revolutions, candidates in parallel (rayon);
 //! 7. **select**: the candidate that lowers the objective most on the held-out
 //!    half B is kept if that gain exceeds its class's bar ([`keep_gain`]:
-//!    [`KEEP_GAIN_MESH_ONLY`], [`KEEP_GAIN`], [`KEEP_GAIN_LOCALISED`]); then
+//!    [`KEEP_GAIN_MESH_ONLY`], [`KEEP_GAIN_RUNOUT`], [`KEEP_GAIN_LOCALISED`]); then
 //!    again for a second and third effect over the updated model;
 //! 8. **report** ([`report`]).
 
@@ -86,11 +86,26 @@ pub enum DiagnoseError {
 /// both), so the thresholds now stand far above the null; they are kept until
 /// more controls are measured.
 pub const KEEP_GAIN_MESH_ONLY: f64 = 70.0;
-/// Held-out gain an effect with a signature off the mesh harmonics (shaft
-/// orders, sidebands: eccentricity, unbalance, localised tooth faults) must
-/// bring to be kept: 25 (see [`KEEP_GAIN_MESH_ONLY`]); also the bar of the
-/// mesh stiffness and damping calibration.
+/// Held-out gain the mesh stiffness and damping calibration must bring to be
+/// taken, and a train's candidate to be kept ([`train_diagnose`]): 25 (see
+/// [`KEEP_GAIN_MESH_ONLY`]); the ranking scale of every effect off the mesh
+/// harmonics ([`rank_scale`]).
 pub const KEEP_GAIN: f64 = 25.0;
+
+/// Held-out gain a run-out or an unbalance (the shaft-order effects) must
+/// bring to be kept: 14, twice the largest such gain over the measured
+/// controls, rounded up (the rule of [`KEEP_GAIN_MESH_ONLY`]).
+///
+/// Measured with `--all-candidates` or `examples/null_gains`: over 16 lumped18
+/// controls (sessions 7 and 8, `null_gains -- 8 4 0` and `-- 8 4 6`, and again
+/// in session 9) the largest was 6.79 (gear eccentricity, control 6), the
+/// unbalance's 2.47; over three controls from a model that is not geartwin's
+/// (`tools/foreign_rig_a.py`: 40 and 10 N·m, and a sinusoidally wandering
+/// drive) every run-out and unbalance gain was negative (largest of any
+/// candidate 1.86). It was 25 (twice the 10 of point-sampled accelerations)
+/// until session 10; at 25 a foreign 6 µm gear run-out, held-out gain 18.8,
+/// was not kept.
+pub const KEEP_GAIN_RUNOUT: f64 = 14.0;
 
 /// Held-out gain a localised tooth fault (crack, pit, breakage of one tooth)
 /// must bring to be kept: 5.
@@ -119,7 +134,7 @@ pub fn keep_gain(kind: CandidateKind) -> f64 {
     } else if kind.localised() {
         KEEP_GAIN_LOCALISED
     } else {
-        KEEP_GAIN
+        KEEP_GAIN_RUNOUT
     }
 }
 
