@@ -4,7 +4,7 @@
 //! pair stiffness (its own fillet, foundation and path mapping), with
 //! conjugate contact, constant mesh damping, a PD speed loop following a
 //! sinusoidally wandering reference, textbook effects and 10 % white noise.
-//! Shipped under `assets/recordings/foreign/` (4 s each; the sidecars carry
+//! Shipped under `assets/recordings/foreign/` (4 s each, four cases; the sidecars carry
 //! the truth), written by `tools/foreign_recordings.sh` (ROSS and SciPy are not
 //! needed here). Nothing of geartwin's code or tables made them, so these check
 //! the diagnosis against physics, not against its own generator.
@@ -116,4 +116,31 @@ fn a_foreign_pinion_support_is_found_within_20_percent() {
     let (r, truth) = diagnose("foreign_support_pinion");
     let f = first_or_tied(&r, "support_stiffness");
     assert_within(f, "k_n_per_m", &truth["pinion_support_n_per_m"]);
+}
+
+/// The pinion's mass centre 2e-5 kg·m off its axis (91 µm, ISO G16 at
+/// 1800 rpm), as a rigid disc (the generator's Newton–Euler, written there on
+/// its own): found first as a mass-centre unbalance (not the rotating force,
+/// which puts 1/70 of its sidebands there), phase within 10°, size within
+/// 35 % (measured 1.43e-5 kg·m, −28 %, at 108.8° against 110°; confidence
+/// 0.60). The size's tolerance is the noise's, not the 20 %: the
+/// held-out gain is 21, so the two halves together hold a χ² of about 42 and
+/// the size is known to 1/√42 ≈ 15 % (1 σ); the same U from conjugate
+/// lumped18 comes out +11 % at the same gain, from tip-corner lumped18 (3.3
+/// times less noise) +3 %. The generator's phase runs against the rotation
+/// (b = ψ − φ), geartwin's with it: 250° there is 110° here.
+#[test]
+fn a_foreign_mass_centre_unbalance_is_found_with_its_form_and_phase() {
+    let (r, truth) = diagnose("foreign_mass_centre_pinion");
+    let f = &r["findings"][0];
+    assert_eq!(f["effect"], "mass_unbalance", "{r}");
+    assert_eq!(f["parameters"]["form"], "mass_centre", "{f}");
+    assert_eq!(f["parameters"]["shaft"], "pinion", "{f}");
+    let found = f["parameters"]["unbalance_kg_m"].as_f64().unwrap();
+    let u = truth["mass_centre_unbalance_kg_m"].as_f64().unwrap();
+    assert!((found / u - 1.0).abs() < 0.35, "U {found} against {u}");
+    let deg = f["parameters"]["phase_deg"].as_f64().unwrap();
+    let true_deg = 360.0 - truth["phase_deg"].as_f64().unwrap();
+    let off = (deg - true_deg + 540.0).rem_euclid(360.0) - 180.0;
+    assert!(off.abs() < 10.0, "phase {deg}° against {true_deg}°");
 }

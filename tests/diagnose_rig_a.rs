@@ -376,14 +376,16 @@ fn parameter_error(truth: &Effect, found: &Effect) -> Option<f64> {
             MassUnbalance {
                 shaft: a,
                 unbalance_kg_m: x,
+                form: f,
                 ..
             },
             MassUnbalance {
                 shaft: b,
                 unbalance_kg_m: y,
+                form: g,
                 ..
             },
-        ) if a == b => Some(y / x - 1.0),
+        ) if a == b && f == g => Some(y / x - 1.0),
         // The housing's key parameter is its resonance (its damping ratio is
         // printed in the table beside it).
         (HousingFlexibility { frequency_hz: x, .. }, HousingFlexibility { frequency_hz: y, .. }) => Some(y / x - 1.0),
@@ -436,7 +438,7 @@ fn concealed_cases_from_a_conjugate_generator_are_diagnosed() {
 
 /// The single-effect cases claimed of both generators: all but the pit's
 /// area (+148 % and +153 %: the two models' pits differ, README).
-const SINGLE_EFFECT_CLAIMED: [&str; 9] = [
+const SINGLE_EFFECT_CLAIMED: [&str; 10] = [
     "eccentricity_pinion",
     "eccentricity_gear",
     "support_pinion",
@@ -444,6 +446,7 @@ const SINGLE_EFFECT_CLAIMED: [&str; 9] = [
     "breakage_pinion",
     "housing",
     "unbalance_pinion",
+    "unbalance_mass_centre_pinion",
     "crack_gear",
     "friction",
 ];

@@ -18,7 +18,10 @@ data sheet alone (shared/rigs/rig_a.md), with none of geartwin's code or tables:
   percent (not geartwin's polynomial drift);
 - effects in their textbook forms: run-out as the kinematic error
   e sin(psi - phi + alpha_w) added to the mesh deflection (no centre-distance
-  change; on the gear, -e sin(psi_g - phi - alpha_w)); unbalance as the rotating force m e Omega^2 on the pinion centre; a
+  change; on the gear, -e sin(psi_g - phi - alpha_w)); unbalance as the rotating force m e Omega^2 on the pinion centre
+  (`unbalance_kg_m`), or as the pinion's mass centre U/m off its axis
+  (`mass_centre_unbalance_kg_m`: Newton-Euler of the rigid disc, written here
+  from the rigid-body equations, m c'' = F and I_c psi'' = T - (c - p) x F); a
   support stiffness other than the sheet's; a localised tooth fault as one
   pinion tooth's pair stiffness scaled by (1 - loss) while it meshes;
 - accelerations: means over each sample period (an integrating front end;
@@ -67,6 +70,7 @@ CASES = {
     "foreign_unbalance_pinion": (40.0, {"unbalance_kg_m": 0.02, "phase_deg": 120.0}, 0.02, 0.002, 4),
     "foreign_support_pinion": (40.0, {"pinion_support_n_per_m": 6e7}, 0.10, 0.003, 5),
     "foreign_tooth_pinion": (40.0, {"tooth": 7, "stiffness_loss": 0.3}, 0.10, 0.002, 6),
+    "foreign_mass_centre_pinion": (40.0, {"mass_centre_unbalance_kg_m": 2e-5, "phase_deg": 250.0}, 0.10, 0.003, 8),
 }
 
 
@@ -131,6 +135,7 @@ class Rig:
         self.ecc_gear = effects.get("gear_eccentricity_um", 0.0) * 1e-6
         self.ecc_phase = math.radians(effects.get("phase_deg", 0.0))
         self.unb = effects.get("unbalance_kg_m", 0.0)
+        self.unb_centre = effects.get("mass_centre_unbalance_kg_m", 0.0)
         self.unb_phase = math.radians(effects.get("phase_deg", 0.0))
         self.omega0 = 1800 * 2 * math.pi / 60
         rng = np.random.default_rng(seed)
@@ -183,6 +188,21 @@ class Rig:
         ax_p = (fx - self.k_sup_p * xp - C_SUP_P * vxp) / M_P
         ay_p = (fy - f - self.k_sup_p * yp - C_SUP_P * vyp) / M_P
         at_p = (motor - R_BP * f) / I_P - alpha
+        if self.unb_centre:
+            # The mass centre c = p + s/m, s = U (cos b, sin b), b = psi - phase:
+            # m c'' = F gives p'' = F/m + (b'^2 s - b'' z x s)/m, and the moment
+            # of F (applied at the axis) about c gives I_c b'' = T - (s x F)/m.
+            u = self.unb_centre
+            b = psi - self.unb_phase
+            sx, sy = u * math.cos(b), u * math.sin(b)
+            f_x, f_y = ax_p * M_P, ay_p * M_P
+            torque = (at_p + alpha) * I_P
+            i_c = I_P - u * u / M_P
+            bdd = (torque - (sx * f_y - sy * f_x) / M_P) / i_c
+            bd = omega + vtp
+            ax_p = (f_x + bd * bd * sx + bdd * sy) / M_P
+            ay_p = (f_y + bd * bd * sy - bdd * sx) / M_P
+            at_p = bdd - alpha
         ax_g = (-K_SUP * xg - C_SUP_G * vxg) / M_G
         ay_g = (f - K_SUP * yg - C_SUP_G * vyg) / M_G
         at_g = (self.t_g - R_BG * f) / I_G + alpha * R_BP / R_BG

@@ -13,7 +13,7 @@
 use super::effects::{Effect, Shaft};
 use super::model::{ModelChoice, ModelSpec, SimSignals};
 use super::DiagnoseError;
-use crate::lumped::SpeedSchedule;
+use crate::lumped::{SpeedSchedule, UnbalanceForm};
 use crate::record::{ChannelMeta, OperatingPoint, Recording, TACHO_QUANTITY};
 use crate::scene::Rig;
 
@@ -41,8 +41,10 @@ const DRIFTS: [[f64; 3]; 4] = [
     [-0.3, 0.0, 0.015],
 ];
 
-/// The shipped case set (≥ 12, two controls), sized so that every effect stays
-/// invisible in the raw waveform; see the tests for the concealment check.
+/// The shipped case set (≥ 12, two controls), each effect sized to stay hidden
+/// in the raw waveform (the mass-centre unbalance from conjugate lumped18: a
+/// noise-free difference of 10 m/s² RMS in acc_y against the noise's σ of
+/// 80 m/s²). No test checks the concealment of every case (left open).
 pub fn cases() -> Vec<Case> {
     use Shaft::*;
     let c = |name, effects, noise_fraction, i: usize| Case {
@@ -124,6 +126,7 @@ pub fn cases() -> Vec<Case> {
                 shaft: Pinion,
                 unbalance_kg_m: 0.02,
                 phase_rad: 120f64.to_radians(),
+                form: UnbalanceForm::RotatingForce,
             }],
             0.02,
             8,
@@ -163,6 +166,20 @@ pub fn cases() -> Vec<Case> {
             ],
             0.10,
             12,
+        ),
+        c(
+            "unbalance_mass_centre_pinion",
+            vec![Effect::MassUnbalance {
+                shaft: Pinion,
+                // ISO 21940 G16 for the 0.22 kg pinion at 1800 rpm: its mass
+                // centre 91 µm off the axis; its order-1 line is 2.5e-4 m/s²,
+                // its mesh sidebands ~2 m/s² (`lumped::unbalance`).
+                unbalance_kg_m: 2e-5,
+                phase_rad: 250f64.to_radians(),
+                form: UnbalanceForm::MassCentre,
+            }],
+            0.10,
+            13,
         ),
     ]
 }

@@ -17,7 +17,7 @@ use super::DiagnoseError;
 use crate::gear::{
     BrokenTooth, CrackPath, Eccentricity, FaceProfile, Pit, ProfileDeviation, RootCrack, TeethSelection,
 };
-use crate::lumped::{HousingSensor, MassUnbalance, UnbalancedBody};
+use crate::lumped::{HousingSensor, MassUnbalance, UnbalanceForm, UnbalancedBody};
 use crate::scene::BearingStiffness;
 
 /// A shaft of the gear pair, by the gear it carries.
@@ -65,11 +65,14 @@ pub enum Effect {
         eccentricity_m: f64,
         phase_rad: f64,
     },
-    /// Mass unbalance U (kg·m) at phase φ (rad, from tooth 0's centre line).
+    /// Mass unbalance U (kg·m) at phase φ (rad, from tooth 0's centre line),
+    /// as a rotating force or as the body's mass centre off its axis
+    /// ([`crate::lumped::unbalance`]).
     MassUnbalance {
         shaft: Shaft,
         unbalance_kg_m: f64,
         phase_rad: f64,
+        form: UnbalanceForm,
     },
     /// Torsional modes of motor, coupling and load (Hz): catalogue only.
     DrivetrainTorsion { frequencies_hz: Vec<f64> },
@@ -133,9 +136,9 @@ pub const CATALOGUE: [CatalogueEntry; 12] = [
     },
     CatalogueEntry {
         name: "mass_unbalance",
-        parameters: &[("shaft", ""), ("unbalance_kg_m", "kg·m")],
-        switch: "model option: rotating force U Ω² on the gear centre (lumped::MassUnbalance)",
-        signature: "order 1 of the shaft in both radial axes, a quarter period apart; no mesh sidebands to first order",
+        parameters: &[("shaft", ""), ("unbalance_kg_m", "kg·m"), ("phase_deg", "deg"), ("form", "")],
+        switch: "model option (lumped::MassUnbalance), in two forms fitted side by side: `rotating_force`, U Ω² on the gear centre at the nominal angle; `mass_centre`, the body's mass centre U/m off its axis (Newton–Euler, torsion coupled)",
+        signature: "rotating force: order 1 of the shaft in both radial axes, a quarter period apart, no mesh sidebands to first order; mass centre: the same order 1 and, above it, U θ̈/m at the mesh harmonics ± 1 of the shaft",
         fittable: true,
     },
     CatalogueEntry {
@@ -262,8 +265,9 @@ impl Effect {
                 shaft,
                 unbalance_kg_m,
                 phase_rad,
+                form,
             } => json!({"shaft": shaft.name(), "unbalance_kg_m": unbalance_kg_m,
-                        "phase_deg": phase_rad.to_degrees().rem_euclid(360.0)}),
+                        "phase_deg": phase_rad.to_degrees().rem_euclid(360.0), "form": form.name()}),
             Effect::DrivetrainTorsion { frequencies_hz } => json!({"frequencies_hz": frequencies_hz}),
             Effect::ToothCrack { shaft, tooth, depth_m } => {
                 json!({"shaft": shaft.name(), "tooth": tooth, "depth_mm": depth_m * 1e3})
@@ -333,6 +337,7 @@ impl Effect {
                 shaft,
                 unbalance_kg_m,
                 phase_rad,
+                form,
             } => spec.unbalance.push(MassUnbalance {
                 body: match shaft {
                     Shaft::Pinion => UnbalancedBody::Pinion,
@@ -340,6 +345,7 @@ impl Effect {
                 },
                 unbalance_kg_m: *unbalance_kg_m,
                 phase_rad: *phase_rad,
+                form: *form,
             }),
             Effect::ToothCrack { shaft, tooth, depth_m } => {
                 let crack = RootCrack {

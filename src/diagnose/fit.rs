@@ -31,7 +31,15 @@ use super::model::{ModelSpec, SimSignals};
 use super::objective::{counted, delayed_objective, objective, weights};
 use super::sync::{Half, ShaftClock, SyncSpectra};
 use super::DiagnoseError;
-use crate::lumped::HousingSensor;
+use crate::lumped::{HousingSensor, UnbalanceForm};
+
+/// Reference size of the mass-centre unbalance's two-phase fit, kg·m: 2e-5
+/// (rig A's pinion at ISO G16 and 1800 rpm), where its torsion coupling
+/// (U/m)|F|/I moves the pinion's θ̈ by 0.5 % (|F| = m |p̈| ≈ 180 N dynamic).
+const UNBALANCE_MASS_CENTRE_REFERENCE: f64 = 2e-5;
+/// Largest mass-centre unbalance fitted, kg·m: 5e-3, rig A's pinion with its
+/// mass centre at its pitch radius (23 mm).
+const UNBALANCE_MASS_CENTRE_MAX: f64 = 5e-3;
 
 /// A candidate family to fit (the hypothesis before its parameters).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -321,13 +329,35 @@ pub fn fit_candidate(
                 }
             })
         }
-        CandidateKind::Unbalance(shaft) => two_phase(ev, &lines, &target, &delta, shaft, 1e-3, 0.5, |size, phase| {
-            Effect::MassUnbalance {
-                shaft,
-                unbalance_kg_m: size,
-                phase_rad: phase,
-            }
-        }),
+        CandidateKind::Unbalance(shaft) => {
+            // Both forms, each linear in U (the mass centre's to first order:
+            // I_c = I − U²/m), at references that keep the response linear
+            // (the mass-centre form's U θ̈/m is ~10⁴ times its U Ω²/m on rig
+            // A); the one of the lower objective on the fit half is the
+            // candidate, and the held-out half judges it as any other.
+            let fit = |form: UnbalanceForm, reference: f64, max: f64| {
+                two_phase(ev, &lines, &target, &delta, shaft, reference, max, |size, phase| {
+                    Effect::MassUnbalance {
+                        shaft,
+                        unbalance_kg_m: size,
+                        phase_rad: phase,
+                        form,
+                    }
+                })
+            };
+            let (force, centre) = rayon::join(
+                || fit(UnbalanceForm::RotatingForce, 1e-3, 0.5),
+                || {
+                    fit(
+                        UnbalanceForm::MassCentre,
+                        UNBALANCE_MASS_CENTRE_REFERENCE,
+                        UNBALANCE_MASS_CENTRE_MAX,
+                    )
+                },
+            );
+            let (force, centre) = (force?, centre?);
+            Ok(if centre.j[1] < force.j[1] { centre } else { force })
+        }
         CandidateKind::Profile(shaft) => {
             let r = 5e-6;
             let e1 = ev.run(vec![Effect::ProfileDeviation {

@@ -66,6 +66,22 @@ pub fn report_json(d: &Diagnosis) -> Value {
     })
 }
 
+/// `v` to five significant digits: fixed point from 1e-3 to 1e6, else
+/// scientific (an unbalance of 2e-5 kg·m is not "0.0000").
+fn significant(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-3..1e6).contains(&a) || !a.is_finite() {
+        let decimals = if a == 0.0 || !a.is_finite() {
+            4
+        } else {
+            (4 - a.log10().floor() as i32).clamp(0, 7) as usize
+        };
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
 /// One sentence per finding, with the numbers.
 pub fn finding_sentence(f: &Finding) -> String {
     let params: Vec<String> = f
@@ -73,7 +89,7 @@ pub fn finding_sentence(f: &Finding) -> String {
         .parameters()
         .iter()
         .map(|(k, v)| match v {
-            Value::Number(n) => format!("{k} = {:.4}", n.as_f64().unwrap_or(f64::NAN)),
+            Value::Number(n) => format!("{k} = {}", significant(n.as_f64().unwrap_or(f64::NAN))),
             other => format!("{k} = {}", other.to_string().trim_matches('"')),
         })
         .collect();
@@ -308,4 +324,20 @@ pub fn write(d: &Diagnosis, rec: &Recording, dir: &Path) -> std::io::Result<Vec<
     crate::atomic::write_atomic(&p, html(d, &plots).as_bytes())?;
     written.push(p);
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::significant;
+
+    /// Five significant digits, whatever the size.
+    #[test]
+    fn numbers_keep_five_significant_digits() {
+        assert_eq!(significant(2.068289e-5), "2.0683e-5");
+        assert_eq!(significant(248.67838), "248.68");
+        assert_eq!(significant(5.525151), "5.5252");
+        assert_eq!(significant(0.0499844), "0.049984");
+        assert_eq!(significant(59_628_572.6), "5.9629e7");
+        assert_eq!(significant(0.0), "0.0000");
+    }
 }

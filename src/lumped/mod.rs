@@ -57,7 +57,7 @@ pub use simulate::{
 pub use spatial::{SpatialBall, SpatialPair, SpatialParams};
 pub use statics::{static_equilibrium, StaticOptions, StaticSolution};
 pub use train::{simulate_train_channels, LumpedTrain};
-pub use unbalance::{MassUnbalance, UnbalancedBody};
+pub use unbalance::{MassUnbalance, UnbalanceForm, UnbalancedBody};
 
 use nalgebra::{DMatrix, DVector};
 use thiserror::Error;

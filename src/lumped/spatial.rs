@@ -38,7 +38,7 @@ use super::governor::SpeedGovernor;
 use super::lumped12::Lumped12Params;
 use super::lumped18::Lumped18Params;
 use super::mesh_force::{Approach, ApproachParts, MeshCoupling, StiffnessSource};
-use super::unbalance::{MassUnbalance, UnbalancedBody};
+use super::unbalance::{mass_centre_accelerations, mass_centre_vector, MassUnbalance, Rotation, UnbalancedBody};
 use super::{
     equivalent_mass_kg, GearBody, LumpedError, LumpedModel, MeshParams, OperatingPoint, Probes, RadialSupport,
 };
@@ -490,10 +490,42 @@ impl SpatialPair {
         for (a, m) in f.iter_mut().zip(&self.layout.mass) {
             *a /= m;
         }
+        if !self.unbalance.is_empty() {
+            self.mass_centres(t, q, v, f);
+        }
         if let Some(g) = &self.governor {
             g.apply(q, v, f);
         }
         m.normal_n
+    }
+
+    /// Replaces the in-plane accelerations (x, y, θ) of a disc whose mass
+    /// centre sits off its axis (mass-centre unbalances) by Newton–Euler's
+    /// ([`super::unbalance`]); its tilts keep theirs (the offset is in the
+    /// disc's plane: its tilt coupling, through the products of inertia, is
+    /// second order in U and left out). `acc` holds force over mass.
+    fn mass_centres(&self, t: f64, q: &[f64], v: &[f64], acc: &mut [f64]) {
+        let ratio = self.mesh.pinion_base_radius_m / self.mesh.gear_base_radius_m;
+        let nominal = self.operating.nominal_angle_rad(t);
+        for (body, (ix, iy, ith), sense) in [
+            (UnbalancedBody::Pinion, (XP, YP, THP), 1.0),
+            (UnbalancedBody::Gear, (XG, YG, THG), -ratio),
+        ] {
+            let s = mass_centre_vector(&self.unbalance, body, sense * nominal + q[ith]);
+            if s == [0.0, 0.0] {
+                continue;
+            }
+            let mass = &self.layout.mass;
+            let rotation = Rotation {
+                rate_rad_s: sense * self.operating.nominal_speed_rad_s(t) + v[ith],
+                nominal_acceleration_rad_s2: sense * self.operating.nominal_acceleration_rad_s2(t),
+            };
+            let force = [acc[ix] * mass[ix], acc[iy] * mass[iy]];
+            let (a, theta) = mass_centre_accelerations(s, mass[ix], mass[ith], rotation, force, acc[ith] * mass[ith]);
+            acc[ix] = a[0];
+            acc[iy] = a[1];
+            acc[ith] = theta;
+        }
     }
 }
 
