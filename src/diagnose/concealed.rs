@@ -44,7 +44,9 @@ const DRIFTS: [[f64; 3]; 4] = [
 /// The shipped case set (≥ 12, two controls), each effect sized to stay hidden
 /// in the raw waveform (the mass-centre unbalance from conjugate lumped18: a
 /// noise-free difference of 10 m/s² RMS in acc_y against the noise's σ of
-/// 80 m/s²). No test checks the concealment of every case (left open).
+/// 80 m/s²). `examples/concealment` measures it for every case: six of the
+/// twelve effect cases (pit, breakage, the rotating-force unbalance, support,
+/// housing, friction) are above the noise there (README, session 10).
 pub fn cases() -> Vec<Case> {
     use Shaft::*;
     let c = |name, effects, noise_fraction, i: usize| Case {
