@@ -29,7 +29,7 @@ use nalgebra::{DMatrix, DVector, Matrix2};
 use super::ball_bearing::{deflection_under, set_force_n, set_tangent_n_per_m, static_bearing_load_n, BallBearing};
 use super::governor::SpeedGovernor;
 use super::mesh_force::{Approach, ApproachParts, MeshCoupling, MeshLoad, StiffnessSource};
-use super::unbalance::{mass_centre_accelerations, mass_centre_vector, MassUnbalance, Rotation, UnbalancedBody};
+use super::unbalance::{apply_mass_centres, MassUnbalance, PlanarBody, UnbalancedBody};
 use super::{
     equivalent_mass_kg, GearBody, LumpedError, LumpedModel, MeshParams, OperatingPoint, Probes, RadialSupport,
 };
@@ -216,38 +216,29 @@ impl Lumped6 {
         acc[4] = (m.normal_n + rotating[3] + sg[1]) * inv[4];
         acc[5] = (torque_g - lever_g * m.normal_n + m.friction_torque_gear_nm + m.corner_torque_gear_nm) * inv[5];
         if !self.unbalance.is_empty() {
-            self.mass_centres(t, v, [angle, gear_angle], acc);
+            self.mass_centres(t, q, v, acc);
         }
         m
     }
 
     /// Replaces the accelerations of a body whose mass centre sits off its
-    /// axis (mass-centre unbalances, [`super::unbalance`]) by Newton–Euler's:
-    /// `acc` holds each body's (x, y, θ) as force and torque over mass and
-    /// inertia, which give back the sums F and T.
-    fn mass_centres(&self, t: f64, v: &[f64], angles: [f64; 2], acc: &mut [f64]) {
-        let op = &self.params.operating;
+    /// axis (mass-centre unbalances) by Newton–Euler's
+    /// ([`super::unbalance::apply_mass_centres`]).
+    fn mass_centres(&self, t: f64, q: &[f64], v: &[f64], acc: &mut [f64]) {
+        let inv = &self.inverse_mass;
+        let body = |body, at: usize, sense| PlanarBody {
+            body,
+            at: [at, at + 1, at + 2],
+            mass_kg: 1.0 / inv[at],
+            inertia_kg_m2: 1.0 / inv[at + 2],
+            sense,
+        };
         let ratio = self.mesh.pinion_base_radius_m / self.mesh.gear_base_radius_m;
-        for (body, at, sense, angle) in [
-            (UnbalancedBody::Pinion, 0, 1.0, angles[0]),
-            (UnbalancedBody::Gear, 3, -ratio, angles[1]),
-        ] {
-            let s = mass_centre_vector(&self.unbalance, body, angle);
-            if s == [0.0, 0.0] {
-                continue;
-            }
-            let inv = &self.inverse_mass;
-            let (mass, inertia) = (1.0 / inv[at], 1.0 / inv[at + 2]);
-            let rotation = Rotation {
-                rate_rad_s: sense * op.nominal_speed_rad_s(t) + v[at + 2],
-                nominal_acceleration_rad_s2: sense * op.nominal_acceleration_rad_s2(t),
-            };
-            let force = [acc[at] * mass, acc[at + 1] * mass];
-            let (a, theta) = mass_centre_accelerations(s, mass, inertia, rotation, force, acc[at + 2] * inertia);
-            acc[at] = a[0];
-            acc[at + 1] = a[1];
-            acc[at + 2] = theta;
-        }
+        let bodies = [
+            body(UnbalancedBody::Pinion, 0, 1.0),
+            body(UnbalancedBody::Gear, 3, -ratio),
+        ];
+        apply_mass_centres(&self.unbalance, &self.params.operating, t, (q, v), &bodies, acc);
     }
 
     /// Mass matrix of the six gear-pair coordinates.

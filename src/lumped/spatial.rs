@@ -38,7 +38,7 @@ use super::governor::SpeedGovernor;
 use super::lumped12::Lumped12Params;
 use super::lumped18::Lumped18Params;
 use super::mesh_force::{Approach, ApproachParts, MeshCoupling, StiffnessSource};
-use super::unbalance::{mass_centre_accelerations, mass_centre_vector, MassUnbalance, Rotation, UnbalancedBody};
+use super::unbalance::{apply_mass_centres, MassUnbalance, PlanarBody, UnbalancedBody};
 use super::{
     equivalent_mass_kg, GearBody, LumpedError, LumpedModel, MeshParams, OperatingPoint, Probes, RadialSupport,
 };
@@ -505,27 +505,20 @@ impl SpatialPair {
     /// disc's plane: its tilt coupling, through the products of inertia, is
     /// second order in U and left out). `acc` holds force over mass.
     fn mass_centres(&self, t: f64, q: &[f64], v: &[f64], acc: &mut [f64]) {
+        let mass = &self.layout.mass;
+        let body = |body, at: [usize; 3], sense| PlanarBody {
+            body,
+            at,
+            mass_kg: mass[at[0]],
+            inertia_kg_m2: mass[at[2]],
+            sense,
+        };
         let ratio = self.mesh.pinion_base_radius_m / self.mesh.gear_base_radius_m;
-        let nominal = self.operating.nominal_angle_rad(t);
-        for (body, (ix, iy, ith), sense) in [
-            (UnbalancedBody::Pinion, (XP, YP, THP), 1.0),
-            (UnbalancedBody::Gear, (XG, YG, THG), -ratio),
-        ] {
-            let s = mass_centre_vector(&self.unbalance, body, sense * nominal + q[ith]);
-            if s == [0.0, 0.0] {
-                continue;
-            }
-            let mass = &self.layout.mass;
-            let rotation = Rotation {
-                rate_rad_s: sense * self.operating.nominal_speed_rad_s(t) + v[ith],
-                nominal_acceleration_rad_s2: sense * self.operating.nominal_acceleration_rad_s2(t),
-            };
-            let force = [acc[ix] * mass[ix], acc[iy] * mass[iy]];
-            let (a, theta) = mass_centre_accelerations(s, mass[ix], mass[ith], rotation, force, acc[ith] * mass[ith]);
-            acc[ix] = a[0];
-            acc[iy] = a[1];
-            acc[ith] = theta;
-        }
+        let bodies = [
+            body(UnbalancedBody::Pinion, [XP, YP, THP], 1.0),
+            body(UnbalancedBody::Gear, [XG, YG, THG], -ratio),
+        ];
+        apply_mass_centres(&self.unbalance, &self.operating, t, (q, v), &bodies, acc);
     }
 }
 

@@ -163,6 +163,55 @@ pub fn mass_centre_accelerations(
     (a, theta_dd)
 }
 
+/// Where one body's in-plane coordinates (x, y, θ) sit in a model's
+/// coordinate vector, with its mass, its polar inertia about the axis and its
+/// sense of rotation (1 for the pinion, −z_p/z_g for the gear: its angle is
+/// sense · φ(t) + θ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarBody {
+    /// The body.
+    pub body: UnbalancedBody,
+    /// Indices of x, y and θ.
+    pub at: [usize; 3],
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Polar inertia about the axis, kg·m².
+    pub inertia_kg_m2: f64,
+    /// Sense and rate of its nominal rotation relative to the pinion's.
+    pub sense: f64,
+}
+
+/// Replaces the accelerations `acc` (each force over its mass or inertia) at
+/// the (x, y, θ) of every body of `bodies` that carries a mass-centre
+/// unbalance by Newton–Euler's ([`mass_centre_accelerations`]), at time `t`
+/// and state (`q`, `v`) on the operating point `op`.
+pub fn apply_mass_centres(
+    unbalance: &[MassUnbalance],
+    op: &OperatingPoint,
+    t: f64,
+    (q, v): (&[f64], &[f64]),
+    bodies: &[PlanarBody],
+    acc: &mut [f64],
+) {
+    for b in bodies {
+        let [ix, iy, ith] = b.at;
+        let s = mass_centre_vector(unbalance, b.body, b.sense * op.nominal_angle_rad(t) + q[ith]);
+        if s == [0.0, 0.0] {
+            continue;
+        }
+        let rotation = Rotation {
+            rate_rad_s: b.sense * op.nominal_speed_rad_s(t) + v[ith],
+            nominal_acceleration_rad_s2: b.sense * op.nominal_acceleration_rad_s2(t),
+        };
+        let force = [acc[ix] * b.mass_kg, acc[iy] * b.mass_kg];
+        let torque = acc[ith] * b.inertia_kg_m2;
+        let (a, theta) = mass_centre_accelerations(s, b.mass_kg, b.inertia_kg_m2, rotation, force, torque);
+        acc[ix] = a[0];
+        acc[iy] = a[1];
+        acc[ith] = theta;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
