@@ -127,8 +127,11 @@ fn a_foreign_pinion_support_is_found_within_20_percent() {
 /// held-out gain is 21, so the two halves together hold a χ² of about 42 and
 /// the size is known to 1/√42 ≈ 15 % (1 σ); the same U from conjugate
 /// lumped18 comes out +11 % at the same gain, from tip-corner lumped18 (3.3
-/// times less noise) +3 %. The generator's phase runs against the rotation
-/// (b = ψ − φ), geartwin's with it: 250° there is 110° here.
+/// times less noise) +3 %. The phase's 10° is the same statistics: an error of
+/// 15 % in amplitude is 0.15 rad (8.6°) in phase at 1 σ; measured −1.2°, and
+/// −1.3° and −0.1° on the two lumped18 cases. The generator's phase runs
+/// against the rotation (b = ψ − φ), geartwin's with it: 250° there is 110°
+/// here.
 #[test]
 fn a_foreign_mass_centre_unbalance_is_found_with_its_form_and_phase() {
     let (r, truth) = diagnose("foreign_mass_centre_pinion");
