@@ -22,8 +22,10 @@
 //! at the window's fixed end, from one run with a window of 1.5 table cells)
 //! times ∫₀^Δθ e^{±ikφ} dφ, delayed by 2πn/z for tooth n, plus a part every
 //! window shares: with the extended contact of loaded teeth
-//! (`lumped::corner_contact`) a broken tip also takes away the tooth's corner
-//! contact beyond the end of the path, whatever the break's height. Kernel and
+//! (`lumped::corner_contact`) the corner contact beyond the end of the path is
+//! the break edge's, not the tip's (`lumped::mesh_force`'s `BreakEdge`: until
+//! session 11 a broken tip took the tooth's corner contact away whatever the
+//! break's height, and this part was most of a small chip's response). Kernel and
 //! shared part come from two runs (the small window and the reference one);
 //! the sign (the window grows earlier or later from its fixed end) from a
 //! third, between them, whichever of the two it predicts better. Every window

@@ -24,9 +24,14 @@
 //!   s_g of the contact (seed 000's R tan β ∓ H);
 //! - extended contact (default on, [`super::corner_contact`]): the pair just
 //!   before A and the pair just after E, each with the kinematic error −ε(u)
-//!   of its tip corner's rigid gap, touch when δ exceeds ε.
+//!   of its tip corner's rigid gap, touch when δ exceeds ε;
+//! - the break edge of a broken tooth ([`BreakEdge`]): where the involute of
+//!   a tooth ends below its tip, its conjugate contact ends there and the
+//!   edge's corner carries on off the line of action, as the tip corner does
+//!   beyond E (or before A), so that a chip of vanishing height changes
+//!   nothing.
 
-use super::corner_contact::{CornerGaps, PathEnd};
+use super::corner_contact::{CornerGap, CornerGaps, PathEnd};
 use super::operating_mesh::{OperatingMesh, WorkingGeometry};
 use super::pair_table::{PairTable, TOOTH_TABLE_POINTS};
 use crate::gear::ContactPair;
@@ -128,6 +133,104 @@ pub struct MeshCoupling {
     /// Tip-corner contact of the pairs just beyond the path of contact
     /// (`None`: only the pairs on the path carry load; see [`super::corner_contact`]).
     corners: Option<Box<CornerGaps>>,
+    /// The break edges of the broken teeth (with the corner contact on).
+    edges: Vec<BreakEdge>,
+}
+
+/// The corner of a broken tooth's break edge. A tooth broken above radius
+/// r′ ends its involute there: its conjugate contact ends at the pinion roll
+/// E′ where the contact point reaches r′ (a pinion tooth; A′ for a gear
+/// tooth, whose involute's end the path meets first), where the TVMS tables
+/// give the slice no stiffness. Beyond it the edge, a corner like the tip's
+/// on the tooth cut at r′, meets the mating flank off the line of action:
+/// its rigid gap ε′(u) against the overrun u beyond E′ (before A′) is the
+/// [`CornerGaps`] of the geometry whose tip radius is r′, from the exact
+/// flanks, as for the tip corner ([`super::corner_contact`]). Its stiffness
+/// is the slice's at the edge (the potential energy method integrates the
+/// tooth from its root to the load, so material above the load does not
+/// count: the broken slice at r′ is the whole slice at r′), less what the
+/// C¹ table still holds where it ramps down to zero across E′, so that the
+/// conjugate contact hands its load to the edge without a step. Without it a
+/// broken tooth loses its corner contact for any height lost (rig A's
+/// lumped18 at 40 N·m: acc_y changed by 51 % of its RMS for 1 µm lost;
+/// session 11).
+#[derive(Debug, Clone)]
+struct BreakEdge {
+    /// Which end of the path the edge acts beyond: `Recess` for a pinion
+    /// tooth, `Approach` for a gear tooth.
+    side: PathEnd,
+    /// The broken tooth, on its gear.
+    tooth: u32,
+    /// How far inside the path the edge ends the involute: E − E′ or A′ − A, m
+    /// (the working path's ends shifted by it under the operating geometry).
+    inset_m: f64,
+    /// Rigid gap of the edge's corner against the overrun beyond E′ (A′).
+    gaps: CornerGaps,
+    /// Slices broken at this edge.
+    slices: Vec<bool>,
+    /// +1 where the edge ends the involute beyond the pitch point, −1 before it
+    /// (the friction direction of its corner).
+    pitch_side: f64,
+}
+
+impl BreakEdge {
+    /// The break edges of the broken teeth of `ms`: one per tooth and radius.
+    fn of(ms: &MeshStiffness) -> Vec<BreakEdge> {
+        let g = &ms.geometry;
+        let mut edges = Vec::new();
+        for side in [PathEnd::Recess, PathEnd::Approach] {
+            let (gear, teeth) = match side {
+                PathEnd::Recess => (&g.pinion, g.pinion.teeth),
+                PathEnd::Approach => (&g.gear, g.gear.teeth),
+            };
+            for tooth in 0..teeth {
+                let model = match side {
+                    PathEnd::Recess => ms.pinion_tooth_model(tooth),
+                    PathEnd::Approach => ms.gear_tooth_model(tooth),
+                };
+                let radii: Vec<Option<f64>> = (0..model.slices()).map(|sl| model.broken_above_radius_m(sl)).collect();
+                let mut seen: Vec<f64> = Vec::new();
+                for r in radii.iter().flatten() {
+                    if seen.iter().any(|q| (q - r).abs() < 1e-12) || *r >= gear.tip_radius_m {
+                        continue;
+                    }
+                    seen.push(*r);
+                    // The involute's end on the path, as a pinion roll.
+                    let roll = (r * r - gear.base_radius_m.powi(2)).max(0.0).sqrt();
+                    let (end, inset) = match side {
+                        PathEnd::Recess => (roll, g.end_roll_m - roll),
+                        PathEnd::Approach => (g.loa_length_m - roll, g.loa_length_m - roll - g.start_roll_m),
+                    };
+                    // Broken below the whole path (or below the form circle): no
+                    // involute of it is in mesh, and no edge is modelled.
+                    if *r <= gear.form_radius_m || !(g.start_roll_m..g.end_roll_m).contains(&end) {
+                        continue;
+                    }
+                    let mut cut = g.clone();
+                    match side {
+                        PathEnd::Recess => {
+                            cut.pinion.tip_radius_m = *r;
+                            cut.end_roll_m = end;
+                        }
+                        PathEnd::Approach => {
+                            cut.gear.tip_radius_m = *r;
+                            cut.start_roll_m = end;
+                        }
+                    }
+                    let beyond_pitch = end > g.pitch_roll_m;
+                    edges.push(BreakEdge {
+                        side,
+                        tooth,
+                        inset_m: inset,
+                        gaps: CornerGaps::new(&cut),
+                        slices: radii.iter().map(|q| q.is_some_and(|q| (q - r).abs() < 1e-12)).collect(),
+                        pitch_side: if beyond_pitch { 1.0 } else { -1.0 },
+                    });
+                }
+            }
+        }
+        edges
+    }
 }
 
 /// The pairs in contact in one mode of the first mesh period: their mesh
@@ -141,8 +244,9 @@ struct ModePairs {
 
 /// Most pairs in contact at once (transverse contact ratio below 3).
 const MAX_PAIRS: usize = 4;
-/// Pairs a mesh force reads: those on the path and one corner beyond each end.
-const SLOTS: usize = MAX_PAIRS + 2;
+/// Pairs a mesh force reads: those on the path, one corner beyond each end and
+/// up to two break edges at each end.
+const SLOTS: usize = MAX_PAIRS + 6;
 
 /// The pairs in contact in mode k (0 ≤ k < switches per period) of period 0.
 fn mode_pairs(ms: &MeshStiffness, sw: &SwitchTable, k: i64, rotation_sign: f64) -> ModePairs {
@@ -401,9 +505,9 @@ impl MeshCoupling {
             StiffnessSource::Constant { stiffness_n_per_m, .. } => *stiffness_n_per_m,
         };
         let base_radii_m = stiffness.base_radii_m();
-        let corners = match &stiffness {
-            StiffnessSource::Tvms(ms) => Some(Box::new(CornerGaps::new(&ms.geometry))),
-            StiffnessSource::Constant { .. } => None,
+        let (corners, edges) = match &stiffness {
+            StiffnessSource::Tvms(ms) => (Some(Box::new(CornerGaps::new(&ms.geometry))), BreakEdge::of(ms)),
+            StiffnessSource::Constant { .. } => (None, Vec::new()),
         };
         let rotation_sign = if pinion_speed_rad_s < 0.0 { -1.0 } else { 1.0 };
         let (switches, table, mode_pairs, kinematic_errors) = match &stiffness {
@@ -433,6 +537,7 @@ impl MeshCoupling {
             gear_base_radius_m: base_radii_m.1,
             rotation_sign,
             corners,
+            edges,
             mode_pairs,
             kinematic_errors,
             operating: None,
@@ -443,9 +548,9 @@ impl MeshCoupling {
     /// default for a tabulated TVMS) or off (only the pairs on the path of
     /// contact carry load, as in the seed papers' models).
     pub fn set_corner_contact(&mut self, on: bool) {
-        self.corners = match (&self.stiffness, on) {
-            (StiffnessSource::Tvms(ms), true) => Some(Box::new(CornerGaps::new(&ms.geometry))),
-            _ => None,
+        (self.corners, self.edges) = match (&self.stiffness, on) {
+            (StiffnessSource::Tvms(ms), true) => (Some(Box::new(CornerGaps::new(&ms.geometry))), BreakEdge::of(ms)),
+            _ => (None, Vec::new()),
         };
     }
 
@@ -691,6 +796,8 @@ impl MeshCoupling {
         let mut kinematic = [0.0; SLOTS];
         let mut friction = [0.0; SLOTS];
         let mut tilt = [None; SLOTS];
+        // Break-edge entries: the edge and the pair's unclamped roll.
+        let mut edge_of: [Option<(usize, f64)>; SLOTS] = [None; SLOTS];
         let mut n = 0;
         let mut total_k = 0.0;
         for i in 0..pattern.count {
@@ -730,48 +837,71 @@ impl MeshCoupling {
                     continue;
                 };
                 let (tp, tg) = teeth(j);
-                let at_corner = ContactPair {
-                    mesh_index: j,
-                    pinion_tooth: tp,
-                    gear_tooth: tg,
-                    pinion_roll_m: c.pinion_roll_m,
-                    gear_roll_m: c.gear_roll_m,
-                };
-                let e = -c.gap_m
-                    + if self.kinematic_errors {
-                        ms.kinematic_error(&at_corner, pinion_angle_rad)
-                    } else {
-                        0.0
-                    };
-                // Its overlap before the rigid gap, and the difference from δ that
-                // every slice of it shares.
-                // Under the operating geometry the centres' displacement is in the
-                // working path's ends already: there the overlap is δ − ε.
-                let shift = match &self.operating {
-                    None => a.corner_overlap_m(c.normal, c.gear_lever_m, self.gear_base_radius_m) - a.delta_m,
-                    Some(_) => 0.0,
-                };
+                let held = (s.clamp(start, end), loa);
+                let (pair, corner_error, touches) = self.corner_error(ms, a, &c, j, (tp, tg), pinion_angle_rad, held);
                 // A 2-D pair that does not touch carries nothing; a sliced one may
                 // touch at one end of the face.
-                let touches = a.delta_m + shift + e > 0.0;
                 if !touches && n_slices == 1 {
                     continue;
                 }
                 // The corner's stiffness: the pair table at the rolls held on the path.
-                let roll = s.clamp(start, end);
-                pairs[n] = ContactPair {
-                    pinion_roll_m: roll,
-                    gear_roll_m: loa - roll,
-                    ..at_corner
-                };
+                pairs[n] = pair;
                 ks[n] = path.pair_stiffness(&pairs[n]);
-                kinematic[n] = e + shift;
+                kinematic[n] = corner_error;
                 friction[n] = self.rotation_sign * pitch_side;
                 tilt[n] = Some((c.normal, c.pinion_lever_m, c.gear_lever_m));
                 if touches {
                     total_k += ks[n];
                 }
                 n += 1;
+            }
+        }
+        if !self.edges.is_empty() && pattern.count > 0 {
+            let (start, end, loa) = path.ends(g);
+            let ramp = edge_ramp_m(start, end);
+            for (ei, edge) in self.edges.iter().enumerate() {
+                let (edge_end, beyond) = match edge.side {
+                    PathEnd::Recess => (end - edge.inset_m, pattern.indices[0] - 1),
+                    PathEnd::Approach => (start + edge.inset_m, pattern.indices[pattern.count - 1] + 1),
+                };
+                for &j in pattern.indices[..pattern.count].iter().chain(std::iter::once(&beyond)) {
+                    let j = j + period;
+                    let (tp, tg) = teeth(j);
+                    if edge.tooth != if edge.side == PathEnd::Recess { tp } else { tg } || n == SLOTS {
+                        continue;
+                    }
+                    let s = path.unclamped_roll(g, j, pinion_angle_rad);
+                    let overrun = match edge.side {
+                        PathEnd::Recess => s - edge_end,
+                        PathEnd::Approach => edge_end - s,
+                    };
+                    if overrun < -ramp {
+                        continue;
+                    }
+                    let Some(c) = edge.gaps.at(edge.side, overrun.max(0.0)) else {
+                        continue;
+                    };
+                    let held = (s.clamp(start, end), loa);
+                    let (pair, corner_error, touches) =
+                        self.corner_error(ms, a, &c, j, (tp, tg), pinion_angle_rad, held);
+                    if !touches && n_slices == 1 {
+                        continue;
+                    }
+                    // The table's rolls held on the path, as the tip corner's.
+                    pairs[n] = pair;
+                    ks[n] = (0..n_slices)
+                        .filter(|&sl| edge.slices[sl])
+                        .map(|sl| edge_slice_stiffness(&path, &pairs[n], sl, edge_end, ramp, edge.side))
+                        .sum();
+                    kinematic[n] = corner_error;
+                    friction[n] = self.rotation_sign * edge.pitch_side;
+                    tilt[n] = Some((c.normal, c.pinion_lever_m, c.gear_lever_m));
+                    edge_of[n] = Some((ei, edge_end));
+                    if touches {
+                        total_k += ks[n];
+                    }
+                    n += 1;
+                }
             }
         }
         if total_k <= 0.0 {
@@ -797,7 +927,14 @@ impl MeshCoupling {
                 continue;
             }
             for sl in 0..n_slices {
-                let k = path.slice_stiffness(p, sl);
+                let k = match edge_of[i] {
+                    None => path.slice_stiffness(p, sl),
+                    Some((ei, _)) if !self.edges[ei].slices[sl] => 0.0,
+                    Some((ei, edge_end)) => {
+                        let (start, end, _) = path.ends(g);
+                        edge_slice_stiffness(&path, p, sl, edge_end, edge_ramp_m(start, end), self.edges[ei].side)
+                    }
+                };
                 if k > 0.0 {
                     let l = ms.slice_offset_m(sl);
                     let (d, r) = (a.delta_m + l * a.slope, a.rate_m_per_s + l * a.slope_rate_per_s);
@@ -806,6 +943,50 @@ impl MeshCoupling {
             }
         }
         out
+    }
+
+    /// A corner contact `c` of mesh index j (teeth `teeth`): the pair at the
+    /// pinion roll `held.0` on the path (T1T2 = `held.1`), where the tables
+    /// give its stiffness, its kinematic error (the rigid gap −ε, the profile deviations at
+    /// its tip and foot, and the difference from δ that its tilted normal
+    /// gives the overlap, shared by every slice; under the operating geometry
+    /// the centres' displacement is in the working path's ends already, and
+    /// the overlap is δ − ε), and whether it touches at the mid-plane.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn corner_error(
+        &self,
+        ms: &MeshStiffness,
+        a: &Approach,
+        c: &CornerGap,
+        j: i64,
+        teeth: (u32, u32),
+        pinion_angle_rad: f64,
+        held: (f64, f64),
+    ) -> (ContactPair, f64, bool) {
+        let at_corner = ContactPair {
+            mesh_index: j,
+            pinion_tooth: teeth.0,
+            gear_tooth: teeth.1,
+            pinion_roll_m: c.pinion_roll_m,
+            gear_roll_m: c.gear_roll_m,
+        };
+        let e = -c.gap_m
+            + if self.kinematic_errors {
+                ms.kinematic_error(&at_corner, pinion_angle_rad)
+            } else {
+                0.0
+            };
+        let shift = match &self.operating {
+            None => a.corner_overlap_m(c.normal, c.gear_lever_m, self.gear_base_radius_m) - a.delta_m,
+            Some(_) => 0.0,
+        };
+        let on_path = ContactPair {
+            pinion_roll_m: held.0,
+            gear_roll_m: held.1 - held.0,
+            ..at_corner
+        };
+        (on_path, e + shift, a.delta_m + shift + e > 0.0)
     }
 
     /// Adds one slice's force: stiffness k (N/m) of `total_k` present, at offset l (m).
@@ -850,6 +1031,46 @@ impl MeshCoupling {
             out.friction_torque_gear_nm -= c.gear_roll_m * fx;
         }
     }
+}
+
+/// How far inside the intact involute the tables' ramp to zero across a break
+/// edge may begin, m: one interval of the TVMS tooth tables (257 points over
+/// the path, linear in compliance: the slice's stiffness falls from the last
+/// node below r′) and one of the C¹ pair table (4× finer, Hermite).
+#[inline]
+fn edge_ramp_m(start_roll_m: f64, end_roll_m: f64) -> f64 {
+    let span = end_roll_m - start_roll_m;
+    span / (TOOTH_TABLE_POINTS - 1) as f64 + span / (4 * (TOOTH_TABLE_POINTS - 1)) as f64
+}
+
+/// Stiffness of slice `slice` of a break edge's corner for the pair `p` at
+/// its unclamped roll: the slice's at the edge `edge_end` (one table step
+/// `ramp` inside the intact involute) less what the table still gives at the
+/// pair's roll (its C¹ ramp to zero across the edge), never below zero.
+#[inline]
+fn edge_slice_stiffness(
+    path: &ContactPath,
+    p: &ContactPair,
+    slice: usize,
+    edge_end: f64,
+    ramp: f64,
+    side: PathEnd,
+) -> f64 {
+    let inside = match side {
+        PathEnd::Recess => edge_end - ramp,
+        PathEnd::Approach => edge_end + ramp,
+    };
+    let at = |roll: f64| {
+        path.slice_stiffness(
+            &ContactPair {
+                pinion_roll_m: roll,
+                gear_roll_m: 0.0,
+                ..*p
+            },
+            slice,
+        )
+    };
+    (at(inside) - at(p.pinion_roll_m)).max(0.0)
 }
 
 /// Where the pairs of a mode touch and how stiff they are: the nominal

@@ -151,6 +151,11 @@ pub struct ToothBeam {
 }
 
 impl ToothBeam {
+    /// The radius above which this slice is broken away, m (None: whole).
+    pub fn broken_above_radius_m(&self) -> Option<f64> {
+        self.cut.broken_above_radius_m
+    }
+
     /// Builds the beam of a tooth slice of face width `width_m` with the given cut.
     pub fn new(geo: &GearGeometry, width_m: f64, cut: SectionCut, quad: Quadrature) -> Self {
         let (nodes, weights) = gauss_legendre(quad.points.max(1));

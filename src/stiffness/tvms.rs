@@ -124,6 +124,11 @@ impl ToothModel {
         self.beams.len()
     }
 
+    /// The radius above which slice `slice` is broken away, m (None: whole).
+    pub fn broken_above_radius_m(&self, slice: usize) -> Option<f64> {
+        self.beams.get(slice).and_then(|b| b.broken_above_radius_m())
+    }
+
     /// Compliance of slice `slice` for a contact at roll length `roll_m`.
     pub fn compliance(&self, geo: &GearGeometry, slice: usize, roll_m: f64) -> ToothCompliance {
         let beam = &self.beams[slice];
