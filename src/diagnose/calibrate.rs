@@ -133,9 +133,10 @@ pub type Delayed = (ModelSpec, Calibrated, Evaluated, Evaluated);
 /// acquisition delay, replaces `nominal` (the scene's, already
 /// delay-calibrated) only if it lowers J on the fit half and lowers J on the
 /// held-out half by [`KEEP_GAIN_MESH_ONLY`] (a mesh-harmonic change, judged
-/// by the mesh-only effects' bar). Returns the chosen model and the
-/// calibration records (the delay, and the contact law where it changed).
-pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<(Delayed, Vec<Calibrated>), DiagnoseError> {
+/// by the mesh-only effects' bar). Returns the chosen law and the other, each
+/// with its calibration records (the delay, and the contact law where it
+/// differs from the scene's): [`ContactChoice`].
+pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<ContactChoice, DiagnoseError> {
     let mut other_spec = ev0.base.clone();
     other_spec.set_corner_contact(!ev0.base.corner_contact());
     let ev_o = Evaluator {
@@ -144,22 +145,58 @@ pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<(Delayed, 
     };
     let uncalibrated = ev_o.run_spec(&ev_o.base, Vec::new())?;
     let other = calibrate_delay(&ev_o, &uncalibrated)?;
+    let law = |on: bool| if on { 1.0 } else { 0.0 };
+    let other_records = vec![
+        other.1.clone(),
+        Calibrated {
+            parameter: "tip_corner_contact".into(),
+            nominal: law(ev0.base.corner_contact()),
+            fitted: law(ev_o.base.corner_contact()),
+            bounds: [0.0, 1.0],
+        },
+    ];
+    let nominal_records = vec![nominal.1.clone()];
     let (nom_run, other_run) = (&nominal.2, &other.2);
-    if other_run.j[1] < nom_run.j[1] && nom_run.j[2] - other_run.j[2] > KEEP_GAIN_MESH_ONLY {
-        let law = |on: bool| if on { 1.0 } else { 0.0 };
-        let records = vec![
-            other.1.clone(),
-            Calibrated {
-                parameter: "tip_corner_contact".into(),
-                nominal: law(ev0.base.corner_contact()),
-                fitted: law(ev_o.base.corner_contact()),
-                bounds: [0.0, 1.0],
-            },
-        ];
-        return Ok((other, records));
+    let switch = other_run.j[1] < nom_run.j[1] && nom_run.j[2] - other_run.j[2] > KEEP_GAIN_MESH_ONLY;
+    Ok(if switch {
+        ContactChoice {
+            chosen: (other, other_records),
+            rejected: (nominal, nominal_records),
+        }
+    } else {
+        ContactChoice {
+            chosen: (nominal, nominal_records),
+            rejected: (other, other_records),
+        }
+    })
+}
+
+/// The contact law chosen by [`calibrate_contact`] and the other one, each
+/// delay-calibrated, with the calibration records each would report.
+pub struct ContactChoice {
+    /// The law taken.
+    pub chosen: (Delayed, Vec<Calibrated>),
+    /// The law not taken.
+    pub rejected: (Delayed, Vec<Calibrated>),
+}
+
+impl ContactChoice {
+    /// Whether an effect could still overturn the choice: the chosen law's
+    /// held-out J leads the other's by less than the excess it leaves
+    /// unexplained (J_B − n_B, n_B the lines compared: what effects can at
+    /// most take away). A mesh-reshaping effect the model lacks (friction, a
+    /// housing, a support) moves the strong mesh lines that tell the laws
+    /// apart, and under heavy noise only those lines tell them apart (rig A,
+    /// conjugate generator, friction μ = 0.05: a held-out lead of 8 at noise
+    /// 2.25 × the acc_y RMS, 8000 at 0.1); the diagnosis then searches the
+    /// effects under both laws ([`super::diagnose`]).
+    pub fn undecided(&self, rec: &SyncSpectra) -> bool {
+        let (chosen, rejected) = (&self.chosen.0 .2, &self.rejected.0 .2);
+        let (_, n_b) = super::objective::objective(rec, &chosen.sync, Half::B);
+        let lead = rejected.j[2] - chosen.j[2];
+        let excess = chosen.j[2] - n_b as f64;
+        lead < excess
     }
-    let delay = nominal.1.clone();
-    Ok((nominal, vec![delay]))
 }
 
 /// Mesh stiffness scale and damping ratio about `ev.base` (whose run is

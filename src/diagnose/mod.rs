@@ -495,28 +495,166 @@ pub fn diagnose(
     let ev0 = al.evaluator(nominal.clone());
     let uncalibrated = ev0.run_spec(&nominal, Vec::new())?;
     lap("nominal");
-    // The base's run over the fit half, the reference of the next round's
-    // fits: None where it must be run (at the start of a round).
-    let mut base_fit: Option<Evaluated>;
-    let (base_spec, mut calibration, calibrated) = if opts.calibrate {
+    let searched = if opts.calibrate {
         progress("calibrating the acquisition delay");
         let extended = calibrate::calibrate_delay(&ev0, &uncalibrated)?;
         progress("calibrating the contact law (tip-corner or conjugate)");
-        let ((spec, _, run, fit_run), records) = calibrate::calibrate_contact(&ev0, extended)?;
-        base_fit = Some(fit_run);
-        (spec, records, run)
+        let choice = calibrate::calibrate_contact(&ev0, extended)?;
+        lap("delay");
+        let undecided = choice.undecided(rec_sync);
+        let calibrate::ContactChoice {
+            chosen: ((spec, _, run, fit_run), records),
+            rejected: ((o_spec, _, o_run, o_fit_run), o_records),
+        } = choice;
+        let start = |spec, run, fit_run| SearchStart {
+            spec,
+            run,
+            fit_run: Some(fit_run),
+        };
+        if undecided {
+            // An effect may overturn the law: both are searched, and the other
+            // replaces the chosen only on the terms of the law's own
+            // calibration (J_A lower, J_B lower by the mesh-only bar).
+            let law = if o_spec.corner_contact() {
+                "tip-corner"
+            } else {
+                "conjugate"
+            };
+            let other_progress = |m: &str| progress(&format!("[{law} contact] {m}"));
+            let (first, second) = rayon::join(
+                || search(&ev0, rec, start(spec, run, fit_run), records, opts, progress),
+                || {
+                    search(
+                        &ev0,
+                        rec,
+                        start(o_spec, o_run, o_fit_run),
+                        o_records,
+                        opts,
+                        &other_progress,
+                    )
+                },
+            );
+            let (first, second) = (first?, second?);
+            let (j_first, j_second) = (first.base.j, second.base.j);
+            let mut taken = if j_second[1] < j_first[1] && j_first[2] - j_second[2] > KEEP_GAIN_MESH_ONLY {
+                second
+            } else {
+                first
+            };
+            taken.tried.push(CandidateScore {
+                round: 0,
+                effect: None,
+                kind: "calibration: tip_corner_contact, searched with the effects under both laws",
+                fit_gain: (j_first[1] - j_second[1]).abs(),
+                held_out_gain: (j_first[2] - j_second[2]).abs(),
+            });
+            taken
+        } else {
+            search(&ev0, rec, start(spec, run, fit_run), records, opts, progress)?
+        }
     } else {
-        base_fit = None;
-        (nominal.clone(), Vec::new(), uncalibrated.clone())
+        lap("delay");
+        let start = SearchStart {
+            spec: nominal.clone(),
+            run: uncalibrated.clone(),
+            fit_run: None,
+        };
+        search(&ev0, rec, start, Vec::new(), opts, progress)?
     };
-    lap("delay");
+    let Search {
+        spec: final_spec,
+        base,
+        before_spec,
+        before_run,
+        mut findings,
+        tried,
+        calibration,
+        mismatches,
+    } = searched;
+    // A rival that was kept itself, in a later round, is a finding of its own.
+    let found: Vec<(&'static str, Option<Shaft>)> =
+        findings.iter().map(|f| (f.effect.name(), f.effect.shaft())).collect();
+    for f in &mut findings {
+        f.alternatives
+            .retain(|a| !found.contains(&(a.effect.name(), a.effect.shaft())));
+    }
+    findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
+    progress("simulating the calibrated nominal and the updated model");
+    // Both were run over the whole recording already (their Evaluated keep the signals).
+    let signals = |run: &Evaluated, spec: &ModelSpec| -> Result<SimSignals, DiagnoseError> {
+        match &run.signals {
+            Some(s) => Ok((**s).clone()),
+            None => spec.simulate(n, fs),
+        }
+    };
+    let (before_sim, final_sim) = rayon::join(|| signals(&before_run, &before_spec), || signals(&base, &final_spec));
+    let (before_sim, final_sim) = (before_sim?, final_sim?);
+    lap("final runs");
+    let fit = [
+        objective::fit_metric(rec_sync, &before_run.sync),
+        objective::fit_metric(rec_sync, &base.sync),
+    ];
+    Ok(Diagnosis {
+        mismatches,
+        findings,
+        calibration,
+        candidates: tried,
+        fit,
+        fit_uncalibrated: objective::fit_metric(rec_sync, &uncalibrated.sync),
+        recording: rec_sync.clone(),
+        models: [before_run.sync, base.sync],
+        signals: [before_sim, final_sim],
+        channels: al.channels.iter().map(|c| c.0.clone()).collect(),
+        sample_rate_hz: fs,
+    })
+}
+
+/// Where an effect search starts: the calibrated nominal, its run over the
+/// whole recording and (where it was run already) over the fit half.
+struct SearchStart {
+    spec: ModelSpec,
+    run: Evaluated,
+    fit_run: Option<Evaluated>,
+}
+
+/// What an effect search leaves.
+struct Search {
+    /// The final model (calibrated nominal and the kept effects) and its run.
+    spec: ModelSpec,
+    base: Evaluated,
+    /// The calibrated nominal (with stiffness and damping where taken) and its run.
+    before_spec: ModelSpec,
+    before_run: Evaluated,
+    findings: Vec<Finding>,
+    tried: Vec<CandidateScore>,
+    calibration: Vec<Calibrated>,
+    mismatches: Vec<Mismatch>,
+}
+
+/// Steps 3–6 of the diagnosis from a calibrated nominal: locate, hypothesise,
+/// fit and select, round by round, while the held-out half improves.
+fn search(
+    ev0: &Evaluator,
+    rec: &Recording,
+    start: SearchStart,
+    mut calibration: Vec<Calibrated>,
+    opts: &DiagnoseOptions,
+    progress: Progress,
+) -> Result<Search, DiagnoseError> {
+    let mut clock = std::time::Instant::now();
+    let rec_sync = ev0.rec;
+    let SearchStart {
+        spec: base_spec,
+        run: calibrated,
+        fit_run: mut base_fit,
+    } = start;
     let mut ev = Evaluator {
         base: base_spec.clone(),
-        ..ev0
+        ..*ev0
     };
     let mut base = calibrated.clone();
-    let mut before_spec = base_spec.clone();
-    let mut before_run = calibrated.clone();
+    let mut before_spec = base_spec;
+    let mut before_run = calibrated;
     let mismatches = locate::locate(rec_sync, &base.sync);
     let mut findings: Vec<Finding> = Vec::new();
     let mut kept: Vec<Effect> = Vec::new();
@@ -583,7 +721,8 @@ pub fn diagnose(
             },
             || stiffness_open.then(|| calibrate::stiffness_and_damping(&ev, &base)),
         );
-        lap(&format!("round {}", round + 1));
+        profile::step("rounds", clock.elapsed().as_secs_f64());
+        clock = std::time::Instant::now();
         let mut best: Option<(f64, String, Evaluated, CandidateKind, Evaluated)> = None;
         // Every candidate of the round that lowered J_A: (held-out gain, effect, kind).
         let mut rivals: Vec<(f64, Effect, CandidateKind)> = Vec::new();
@@ -678,41 +817,15 @@ pub fn diagnose(
             ..e
         };
     }
-    // A rival that was kept itself, in a later round, is a finding of its own.
-    let found: Vec<(&'static str, Option<Shaft>)> =
-        findings.iter().map(|f| (f.effect.name(), f.effect.shaft())).collect();
-    for f in &mut findings {
-        f.alternatives
-            .retain(|a| !found.contains(&(a.effect.name(), a.effect.shaft())));
-    }
-    findings.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));
-    progress("simulating the calibrated nominal and the updated model");
-    // Both were run over the whole recording already (their Evaluated keep the signals).
-    let signals = |run: &Evaluated, spec: &ModelSpec| -> Result<SimSignals, DiagnoseError> {
-        match &run.signals {
-            Some(s) => Ok((**s).clone()),
-            None => spec.simulate(n, fs),
-        }
-    };
-    let (before_sim, final_sim) = rayon::join(|| signals(&before_run, &before_spec), || signals(&base, &ev.base));
-    let (before_sim, final_sim) = (before_sim?, final_sim?);
-    lap("final runs");
-    let fit = [
-        objective::fit_metric(rec_sync, &before_run.sync),
-        objective::fit_metric(rec_sync, &base.sync),
-    ];
-    Ok(Diagnosis {
-        mismatches,
+    Ok(Search {
+        spec: ev.base,
+        base,
+        before_spec,
+        before_run,
         findings,
+        tried,
         calibration,
-        candidates: tried,
-        fit,
-        fit_uncalibrated: objective::fit_metric(rec_sync, &uncalibrated.sync),
-        recording: rec_sync.clone(),
-        models: [before_run.sync, base.sync],
-        signals: [before_sim, final_sim],
-        channels: al.channels.iter().map(|c| c.0.clone()).collect(),
-        sample_rate_hz: fs,
+        mismatches,
     })
 }
 
