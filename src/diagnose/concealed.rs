@@ -41,12 +41,18 @@ const DRIFTS: [[f64; 3]; 4] = [
     [-0.3, 0.0, 0.015],
 ];
 
-/// The shipped case set (≥ 12, two controls), each effect sized to stay hidden
-/// in the raw waveform (the mass-centre unbalance from conjugate lumped18: a
-/// noise-free difference of 10 m/s² RMS in acc_y against the noise's σ of
-/// 80 m/s²). `examples/concealment` measures it for every case: six of the
-/// twelve effect cases (pit, breakage, the rotating-force unbalance, support,
-/// housing, friction) are above the noise there (README, session 10).
+/// The shipped case set (≥ 12, two controls), each effect hidden in the raw
+/// waveform: its noise-free waveform's RMS (the case less the same run
+/// without it) under the noise's σ on every channel, with both generator
+/// contact laws (`examples/concealment`, README "Concealment"). The small
+/// effects (run-outs, cracks, the ISO G16 mass centre) are under 0.6 σ at
+/// 10 % noise. The larger ones are given the noise that hides them at about
+/// 0.7 σ on the worse of the two laws (session 11): the pit 40 %, the
+/// breakage 30 %, the rotating-force unbalance 20 %, and the effects that
+/// reshape every mesh line (support 130 %, housing 185 %, friction 225 % of
+/// the acc_y RMS), which change the whole waveform by 20–155 % of its RMS.
+/// The synchronous average, not the raw waveform, shows them: 120 pinion
+/// revolutions take the noise down 21 dB on every order line.
 pub fn cases() -> Vec<Case> {
     use Shaft::*;
     let c = |name, effects, noise_fraction, i: usize| Case {
@@ -109,7 +115,7 @@ pub fn cases() -> Vec<Case> {
                 tooth: 12,
                 area_m2: 8e-6,
             }],
-            0.10,
+            0.40,
             6,
         ),
         c(
@@ -119,7 +125,7 @@ pub fn cases() -> Vec<Case> {
                 tooth: 17,
                 height_lost_m: 0.6e-3,
             }],
-            0.10,
+            0.30,
             7,
         ),
         c(
@@ -130,7 +136,7 @@ pub fn cases() -> Vec<Case> {
                 phase_rad: 120f64.to_radians(),
                 form: UnbalanceForm::RotatingForce,
             }],
-            0.02,
+            0.20,
             8,
         ),
         c(
@@ -139,7 +145,7 @@ pub fn cases() -> Vec<Case> {
                 shaft: Pinion,
                 k_n_per_m: 6e7,
             }],
-            0.10,
+            1.30,
             9,
         ),
         c(
@@ -148,10 +154,10 @@ pub fn cases() -> Vec<Case> {
                 frequency_hz: 4200.0,
                 damping_ratio: 0.04,
             }],
-            0.10,
+            1.85,
             10,
         ),
-        c("friction", vec![Effect::ToothFriction { coefficient: 0.05 }], 0.10, 11),
+        c("friction", vec![Effect::ToothFriction { coefficient: 0.05 }], 2.25, 11),
         c(
             "eccentricity_and_crack",
             vec![
