@@ -26,10 +26,13 @@
 //!
 //! 4 s by default, the recordings' length (about 6 minutes on the project's
 //! 2-core machine). It asserts nothing; the README's table is its output.
+//! The raw-waveform bound is asserted by the ignored test
+//! `every_concealed_effect_is_under_the_noise_in_the_raw_waveform`
+//! (`tests/diagnose_rig_a.rs`, on `concealed::raw_waveform_ratio`, 1 s).
 
 use std::path::Path;
 
-use geartwin::diagnose::concealed::{cases, clean_run_with_contact, Case};
+use geartwin::diagnose::concealed::{cases, effect_waveforms};
 use rustfft::{num_complex::Complex64, FftPlanner};
 
 fn rms(x: &[f64]) -> f64 {
@@ -78,24 +81,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .into_iter()
             .filter(|c| !c.effects.is_empty() && only.as_ref().is_none_or(|o| o.iter().any(|n| n == c.name)))
         {
-            let with = clean_run_with_contact(&rig, &case, duration, fs, corner_contact)?;
-            let healthy = Case {
-                effects: Vec::new(),
-                ..case.clone()
-            };
-            let without = clean_run_with_contact(&rig, &healthy, duration, fs, corner_contact)?;
-            let sigma = case.noise_fraction * rms(with.channel("acc_y").unwrap_or(&[]));
+            let w = effect_waveforms(&rig, &case, duration, fs, corner_contact)?;
+            let sigma = w.sigma;
             let mut raw = (String::new(), 0.0);
             let mut line = (String::new(), f64::NEG_INFINITY, 0.0);
             let mut mesh = (String::new(), 0.0, 0.0);
-            for (name, x) in &with.channels {
-                let Some(y) = without.channel(name) else { continue };
-                let d: Vec<f64> = x.iter().zip(y).map(|(a, b)| a - b).collect();
-                let r = rms(&d) / sigma;
+            for (name, d, y) in &w.channels {
+                let r = rms(d) / sigma;
                 if r > raw.1 {
                     raw = (name.clone(), r);
                 }
-                let pd = periodogram_over_noise(&d, sigma);
+                let pd = periodogram_over_noise(d, sigma);
                 let ph = periodogram_over_noise(y, sigma);
                 // The model's tolerance ρ|S| is the floor where it exceeds the
                 // noise's largest bin; elsewhere the noise is.

@@ -442,6 +442,33 @@ fn concealed_cases_from_a_conjugate_generator_are_diagnosed() {
     proof(false, &SINGLE_EFFECT_CLAIMED);
 }
 
+/// Issue 5 §5: "the effect must not be visible in the raw waveform". For
+/// every effect case and both generator contact laws, the RMS of the
+/// effect's noise-free waveform is under the case's noise σ on every channel
+/// (SNR below 0 dB per sample). 1 s (8 gear turns; the effects repeat with
+/// the turns), about 2 minutes. Measured at 4 s (`examples/concealment`,
+/// README "Concealment"): largest 0.70 (support, tip-corner).
+#[test]
+#[ignore = "minutes: 48 lumped18 runs"]
+fn every_concealed_effect_is_under_the_noise_in_the_raw_waveform() {
+    use geartwin::diagnose::concealed::raw_waveform_ratio;
+    let rig18 = geartwin::scene::load(Path::new("assets/recordings/rig_a_lumped18.urdf")).unwrap();
+    let mut over = Vec::new();
+    for corner_contact in [true, false] {
+        for case in cases().into_iter().filter(|c| !c.effects.is_empty()) {
+            let (ratio, channel) = raw_waveform_ratio(&rig18, &case, 1.0, 25_600.0, corner_contact).unwrap();
+            println!(
+                "{} (corner contact {corner_contact}): {ratio:.3} σ on {channel}",
+                case.name
+            );
+            if ratio >= 1.0 {
+                over.push(format!("{} ({corner_contact}): {ratio:.2} σ on {channel}", case.name));
+            }
+        }
+    }
+    assert!(over.is_empty(), "visible in the raw waveform: {over:?}");
+}
+
 /// The single-effect cases claimed of both generators: all but the pit's
 /// area (+148 % and +153 %: the two models' pits differ, README).
 const SINGLE_EFFECT_CLAIMED: [&str; 10] = [

@@ -275,6 +275,67 @@ pub fn clean_run_with_contact(
     spec.simulate((duration_s * sample_rate_hz).round() as usize, sample_rate_hz)
 }
 
+/// The noise-free waveform of `case`'s effects on every channel: the clean
+/// run less the same run without its effects (same drift).
+pub struct EffectWaveforms {
+    /// Per channel: its name, the effect's waveform d(t) and the run without
+    /// the effects.
+    pub channels: Vec<(String, Vec<f64>, Vec<f64>)>,
+    /// The case's noise σ (its fraction of the clean acc_y RMS), m/s².
+    pub sigma: f64,
+}
+
+/// [`EffectWaveforms`] of `case` over `duration_s`.
+pub fn effect_waveforms(
+    rig: &Rig,
+    case: &Case,
+    duration_s: f64,
+    sample_rate_hz: f64,
+    corner_contact: bool,
+) -> Result<EffectWaveforms, DiagnoseError> {
+    let with = clean_run_with_contact(rig, case, duration_s, sample_rate_hz, corner_contact)?;
+    let healthy = Case {
+        effects: Vec::new(),
+        ..case.clone()
+    };
+    let without = clean_run_with_contact(rig, &healthy, duration_s, sample_rate_hz, corner_contact)?;
+    let channels = with
+        .channels
+        .iter()
+        .filter_map(|(name, x)| {
+            let y = without.channel(name)?;
+            Some((name.clone(), x.iter().zip(y).map(|(a, b)| a - b).collect(), y.to_vec()))
+        })
+        .collect();
+    Ok(EffectWaveforms {
+        channels,
+        sigma: case.noise_fraction * rms(with.channel("acc_y").unwrap_or(&[])),
+    })
+}
+
+fn rms(x: &[f64]) -> f64 {
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64).sqrt()
+}
+
+/// How far `case`'s effect stands out of its noise in the raw waveform: the
+/// RMS of its noise-free waveform ([`effect_waveforms`]) over the noise σ, on
+/// the channel where it is largest, with that channel's name. Under 1 is an
+/// SNR below 0 dB per sample (issue 5 §5: "not visible in the raw
+/// waveform"). A control gives 0.
+pub fn raw_waveform_ratio(
+    rig: &Rig,
+    case: &Case,
+    duration_s: f64,
+    sample_rate_hz: f64,
+    corner_contact: bool,
+) -> Result<(f64, String), DiagnoseError> {
+    let w = effect_waveforms(rig, case, duration_s, sample_rate_hz, corner_contact)?;
+    Ok(w.channels
+        .iter()
+        .map(|(name, d, _)| (rms(d) / w.sigma, name.clone()))
+        .fold((0.0, String::new()), |a, b| if b.0 > a.0 { b } else { a }))
+}
+
 /// The recording of `case`: the clean run plus noise, with rig A's sidecar data.
 pub fn recording(rig: &Rig, clean: &SimSignals, case: &Case, sample_rate_hz: f64) -> Result<Recording, DiagnoseError> {
     let d = rig.drive();
