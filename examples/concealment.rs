@@ -33,18 +33,13 @@
 use std::path::Path;
 
 use geartwin::diagnose::concealed::{cases, effect_waveforms};
+use geartwin::signal::hann_window;
 use rustfft::{num_complex::Complex64, FftPlanner};
-
-fn rms(x: &[f64]) -> f64 {
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64).sqrt()
-}
 
 /// Hann periodogram of `x` over the mean level of white noise of σ.
 fn periodogram_over_noise(x: &[f64], sigma: f64) -> Vec<f64> {
     let n = x.len();
-    let w: Vec<f64> = (0..n)
-        .map(|i| 0.5 - 0.5 * (std::f64::consts::TAU * i as f64 / n as f64).cos())
-        .collect();
+    let w = hann_window(n);
     let mut buf: Vec<Complex64> = x.iter().zip(&w).map(|(x, w)| Complex64::new(x * w, 0.0)).collect();
     FftPlanner::new().plan_fft_forward(n).process(&mut buf);
     let floor = sigma * sigma * w.iter().map(|v| v * v).sum::<f64>();
@@ -83,14 +78,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         {
             let w = effect_waveforms(&rig, &case, duration, fs, corner_contact)?;
             let sigma = w.sigma;
-            let mut raw = (String::new(), 0.0);
+            let raw = w.raw_ratio();
             let mut line = (String::new(), f64::NEG_INFINITY, 0.0);
             let mut mesh = (String::new(), 0.0, 0.0);
             for (name, d, y) in &w.channels {
-                let r = rms(d) / sigma;
-                if r > raw.1 {
-                    raw = (name.clone(), r);
-                }
                 let pd = periodogram_over_noise(d, sigma);
                 let ph = periodogram_over_noise(y, sigma);
                 // The model's tolerance ρ|S| is the floor where it exceeds the
@@ -116,8 +107,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 case.name,
                 if corner_contact { "tip-corner" } else { "conjugate" },
                 case.noise_fraction,
-                raw.1,
                 raw.0,
+                raw.1,
                 line.1,
                 line.0,
                 line.2,

@@ -16,6 +16,7 @@ use super::DiagnoseError;
 use crate::lumped::{SpeedSchedule, UnbalanceForm};
 use crate::record::{ChannelMeta, OperatingPoint, Recording, TACHO_QUANTITY};
 use crate::scene::Rig;
+use crate::signal::indicators::rms;
 
 /// One concealed case.
 #[derive(Debug, Clone)]
@@ -313,8 +314,15 @@ pub fn effect_waveforms(
     })
 }
 
-fn rms(x: &[f64]) -> f64 {
-    (x.iter().map(|v| v * v).sum::<f64>() / x.len().max(1) as f64).sqrt()
+impl EffectWaveforms {
+    /// RMS(d)/σ on the channel where it is largest, and that channel's name
+    /// (0 and none for a control).
+    pub fn raw_ratio(&self) -> (f64, String) {
+        self.channels
+            .iter()
+            .map(|(name, d, _)| (rms(d) / self.sigma, name.clone()))
+            .fold((0.0, String::new()), |a, b| if b.0 > a.0 { b } else { a })
+    }
 }
 
 /// How far `case`'s effect stands out of its noise in the raw waveform: the
@@ -329,11 +337,7 @@ pub fn raw_waveform_ratio(
     sample_rate_hz: f64,
     corner_contact: bool,
 ) -> Result<(f64, String), DiagnoseError> {
-    let w = effect_waveforms(rig, case, duration_s, sample_rate_hz, corner_contact)?;
-    Ok(w.channels
-        .iter()
-        .map(|(name, d, _)| (rms(d) / w.sigma, name.clone()))
-        .fold((0.0, String::new()), |a, b| if b.0 > a.0 { b } else { a }))
+    Ok(effect_waveforms(rig, case, duration_s, sample_rate_hz, corner_contact)?.raw_ratio())
 }
 
 /// The recording of `case`: the clean run plus noise, with rig A's sidecar data.

@@ -796,7 +796,7 @@ impl MeshCoupling {
         let mut kinematic = [0.0; SLOTS];
         let mut friction = [0.0; SLOTS];
         let mut tilt = [None; SLOTS];
-        // Break-edge entries: the edge and the pair's unclamped roll.
+        // Break-edge entries: the edge and the pinion roll of its end E′ (A′).
         let mut edge_of: [Option<(usize, f64)>; SLOTS] = [None; SLOTS];
         let mut n = 0;
         let mut total_k = 0.0;
@@ -819,13 +819,14 @@ impl MeshCoupling {
             total_k += ks[n];
             n += 1;
         }
+        let (start, end, loa) = path.ends(g);
+        let ramp = edge_ramp_m(start, end);
         if let (Some(corners), true) = (&self.corners, pattern.count > 0) {
             // The newest pair's successor is before A, the oldest's predecessor after E.
             let beyond = [
                 (pattern.indices[pattern.count - 1] + 1, PathEnd::Approach, -1.0),
                 (pattern.indices[0] - 1, PathEnd::Recess, 1.0),
             ];
-            let (start, end, loa) = path.ends(g);
             for (j, side, pitch_side) in beyond {
                 let j = j + period;
                 let s = path.unclamped_roll(g, j, pinion_angle_rad);
@@ -857,8 +858,6 @@ impl MeshCoupling {
             }
         }
         if !self.edges.is_empty() && pattern.count > 0 {
-            let (start, end, loa) = path.ends(g);
-            let ramp = edge_ramp_m(start, end);
             for (ei, edge) in self.edges.iter().enumerate() {
                 let (edge_end, beyond) = match edge.side {
                     PathEnd::Recess => (end - edge.inset_m, pattern.indices[0] - 1),
@@ -867,7 +866,11 @@ impl MeshCoupling {
                 for &j in pattern.indices[..pattern.count].iter().chain(std::iter::once(&beyond)) {
                     let j = j + period;
                     let (tp, tg) = teeth(j);
-                    if edge.tooth != if edge.side == PathEnd::Recess { tp } else { tg } || n == SLOTS {
+                    let tooth = match edge.side {
+                        PathEnd::Recess => tp,
+                        PathEnd::Approach => tg,
+                    };
+                    if tooth != edge.tooth || n == SLOTS {
                         continue;
                     }
                     let s = path.unclamped_roll(g, j, pinion_angle_rad);
@@ -930,10 +933,7 @@ impl MeshCoupling {
                 let k = match edge_of[i] {
                     None => path.slice_stiffness(p, sl),
                     Some((ei, _)) if !self.edges[ei].slices[sl] => 0.0,
-                    Some((ei, edge_end)) => {
-                        let (start, end, _) = path.ends(g);
-                        edge_slice_stiffness(&path, p, sl, edge_end, edge_ramp_m(start, end), self.edges[ei].side)
-                    }
+                    Some((ei, edge_end)) => edge_slice_stiffness(&path, p, sl, edge_end, ramp, self.edges[ei].side),
                 };
                 if k > 0.0 {
                     let l = ms.slice_offset_m(sl);
@@ -1060,11 +1060,12 @@ fn edge_slice_stiffness(
         PathEnd::Recess => edge_end - ramp,
         PathEnd::Approach => edge_end + ramp,
     };
+    let loa = p.pinion_roll_m + p.gear_roll_m;
     let at = |roll: f64| {
         path.slice_stiffness(
             &ContactPair {
                 pinion_roll_m: roll,
-                gear_roll_m: 0.0,
+                gear_roll_m: loa - roll,
                 ..*p
             },
             slice,
