@@ -769,3 +769,81 @@ fn motion_poses_put_each_loaded_contact_on_its_teeth_in_the_gear_meshes_frames()
     }
     assert!(checked > 50, "{checked} contacts checked");
 }
+
+/// The complex amplitude of the component at `f_hz` (as [`line`]): (re, im).
+fn line_complex(x: &[f64], fs: f64, f_hz: f64) -> (f64, f64) {
+    let (mut re, mut im) = (0.0, 0.0);
+    for (n, v) in x.iter().enumerate() {
+        let (s, c) = (std::f64::consts::TAU * f_hz * n as f64 / fs).sin_cos();
+        re += v * c;
+        im -= v * s;
+    }
+    (2.0 * re / x.len() as f64, 2.0 * im / x.len() as f64)
+}
+
+/// A pinion mass unbalance (`<unbalance>`: its mass centre U/m off the axis)
+/// in the contact model is rapier's Newton–Euler of the rigid body (centre of
+/// mass off the body origin); in lumped6 it is geartwin's own
+/// (`lumped::unbalance::mass_centre_accelerations`, checked against the
+/// SciPy rigid disc of `tools/foreign_rig_a.py` within 10 % in
+/// `tests/diagnose_lumped_effects.rs`). Its signature is the mesh's torsional
+/// vibration shaking the axis by U θ̈/m: sidebands of the mesh harmonics at
+/// ± the pinion's rate. The effect's lines (the run with it less the run
+/// without) agree between the contact model and lumped6 with the operating
+/// geometry (the like-for-like reference, `contact_and_lumped_agree_…`)
+/// within issue 4's 10 % in amplitude, and in phase — so both take the
+/// scene's `phase` the same way.
+#[test]
+fn a_mass_unbalance_gives_the_contact_model_the_sidebands_of_lumped6() {
+    // 2e-4 kg·m at 250° (ten times ISO G16 for the 0.22 kg pinion at 1800
+    // rpm, so that its lines stand clear of the runs' rounding; they are
+    // linear in U).
+    let unbalanced = variant(
+        "rig_a_unbalance",
+        &[],
+        r#"    <unbalance gear="pinion" unbalance="2e-4 kg*m" phase="250 deg"/>"#,
+    );
+    let healthy = variant("rig_a_balanced", &[], "");
+    // At 204 815 Hz = 5·23·1781 Hz the stiffness steps' folded content sits
+    // on a 115 Hz grid; 0.4 s holds 46 of its periods, 12 pinion turns and
+    // 276 mesh periods, so the DFT at k f_m ± f_p is blind to it.
+    let fs = 204_815.0;
+    let duration = 0.4;
+    let (c_u, c_h) = (
+        contact_run_at(&unbalanced, false, 0.1, duration, fs),
+        contact_run_at(&healthy, false, 0.1, duration, fs),
+    );
+    let (l_u, l_h) = (
+        model_run_at(&operating_lumped6(&unbalanced), 0.1, duration, fs),
+        model_run_at(&operating_lumped6(&healthy), 0.1, duration, fs),
+    );
+    let diff = |a: &Simulation, b: &Simulation, ch: &str| -> Vec<f64> {
+        let (a, b) = (a.channel(ch).unwrap(), b.channel(ch).unwrap());
+        a.iter().zip(b).map(|(a, b)| a - b).collect()
+    };
+    for ch in ["acc_y", "acc_x"] {
+        let (dc, dl) = (diff(&c_u.simulation, &c_h.simulation, ch), diff(&l_u, &l_h, ch));
+        for (f, amplitude, phase_deg) in [
+            // The once-a-turn line, U Ω² through the supports far below
+            // their modes: measured within 0.5 % and 0.1°.
+            (30.0, 0.01, 1.0),
+            // Sidebands of the 3rd and 4th mesh harmonics: measured within
+            // 4.6 % and 3.2° (the models' healthy acc_y harmonics there agree
+            // within 10 %, `contact_and_lumped_agree_…`).
+            (3.0 * MESH_HZ - 30.0, 0.10, 6.0),
+            (3.0 * MESH_HZ + 30.0, 0.10, 6.0),
+            (4.0 * MESH_HZ - 30.0, 0.10, 6.0),
+            (4.0 * MESH_HZ + 30.0, 0.10, 6.0),
+        ] {
+            let (c, l) = (line_complex(&dc, fs, f), line_complex(&dl, fs, f));
+            let (ac, al) = (c.0.hypot(c.1), l.0.hypot(l.1));
+            let dphase = (c.1.atan2(c.0) - l.1.atan2(l.0)).to_degrees();
+            let dphase = (dphase + 540.0).rem_euclid(360.0) - 180.0;
+            eprintln!("{ch} {f:.0} Hz: contact {ac:.4e}, lumped6 {al:.4e} m/s², phase contact − lumped {dphase:.1}°");
+            assert!(
+                (ac / al - 1.0).abs() < amplitude && dphase.abs() < phase_deg,
+                "{ch} at {f} Hz: contact {ac:e} vs operating lumped6 {al:e} m/s², phases {dphase:.1}° apart"
+            );
+        }
+    }
+}

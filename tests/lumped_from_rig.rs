@@ -62,3 +62,48 @@ fn an_unknown_mesh_is_named_with_the_ones_there_are() {
         "{e}"
     );
 }
+
+/// A scene's `<unbalance>` reaches every lumped model built from it, as the
+/// gear body's mass centre off its axis (the rigid body's physics; the
+/// rotating-force form is the diagnosis's textbook alternative only).
+#[test]
+fn a_scene_unbalance_reaches_every_lumped_model_as_a_mass_centre() {
+    use geartwin::lumped::{lumped12_from_rig, Lumped18, MassUnbalance, UnbalanceForm, UnbalancedBody};
+    let with = |name: &str| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let text = std::fs::read_to_string(&path).unwrap().replace(
+            "    <drive ",
+            "    <unbalance gear=\"gear\" unbalance=\"100 g*mm\" phase=\"-30 deg\"/>\n    <drive ",
+        );
+        scene::load_str(&text, &path).unwrap()
+    };
+    let want = [MassUnbalance {
+        body: UnbalancedBody::Gear,
+        unbalance_kg_m: 1e-4,
+        phase_rad: (-30f64).to_radians(),
+        form: UnbalanceForm::MassCentre,
+    }];
+    let tvms = TvmsOptions::default();
+    let close = |got: &[MassUnbalance]| {
+        got.len() == 1
+            && got[0].body == want[0].body
+            && got[0].form == want[0].form
+            && (got[0].unbalance_kg_m - 1e-4).abs() < 1e-18
+            && (got[0].phase_rad - want[0].phase_rad).abs() < 1e-15
+    };
+    let rig_a = with("scenes/rig_a.urdf");
+    assert!(close(&Lumped6::from_rig(&rig_a, "main", &tvms).unwrap().unbalance));
+    let rig_a18 = with("assets/recordings/rig_a_lumped18.urdf");
+    assert!(close(&Lumped18::from_rig(&rig_a18, "main", &tvms).unwrap().unbalance));
+    let seed002 = with("scenes/seed002_mohammed.urdf");
+    assert!(close(
+        &Lumped8::from_rig(&seed002, "main", &tvms).unwrap().pair.unbalance
+    ));
+    let seed002_12 = with("scenes/seed002_mohammed_12dof.urdf");
+    assert!(close(&lumped12_from_rig(&seed002_12, "main", &tvms).unwrap().unbalance));
+    // And the scene without it has none.
+    assert!(Lumped6::from_rig(&scene("rig_a.urdf"), "main", &tvms)
+        .unwrap()
+        .unbalance
+        .is_empty());
+}

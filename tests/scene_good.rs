@@ -195,6 +195,10 @@ fn every_feature_of_the_format_reaches_the_rig() {
     assert!(close(s2.spec.damping_ratio, 0.05));
     assert_eq!(s2.spec.gear_faults.broken.len(), 1);
     assert!(close(s2.spec.gear_faults.eccentricity.unwrap().eccentricity_m, 20e-6));
+    // `<unbalance>`: 50 g·mm = 5e-5 kg·m at 30°, on the gear (not a tooth fault).
+    let u = rig.gear("pinion2").unwrap().unbalance.unwrap();
+    assert!(close(u.unbalance_kg_m, 5e-5) && close(u.phase_rad, 30f64.to_radians()));
+    assert!(rig.gear("wheel2").unwrap().unbalance.is_none());
     // Four deviation terms on pinion2: form, total, chart (+ none from harmonics).
     assert_eq!(s2.spec.pinion_faults.deviations.len(), 3);
     match &rig.bearing("b2").unwrap().stiffness {

@@ -170,6 +170,29 @@ impl StepGrid {
     }
 }
 
+/// The acceleration of the pinion's axis (mesh frame), m/s², where the
+/// accelerometer's bearing is, under the forces `f` = [F_x, F_y, τ about the
+/// axis] at state `s`: F/m for a balanced body; with its mass centre at `com_m`
+/// in the body frame (an unbalance), Newton–Euler of the rigid body
+/// ([`crate::lumped::unbalance::mass_centre_accelerations`]: the axis is
+/// where the mass centre is less r_c, so p̈ = (F + ψ̇² s − ψ̈ ẑ × s)/m with
+/// s = m r_c and ψ̈ = (τ − r_c × F)/I_c).
+fn axis_acceleration(s: &PairState, f: &[f64; 3], [mass_kg, inertia_kg_m2]: [f64; 2], com_m: [f64; 2]) -> [f64; 2] {
+    if com_m == [0.0, 0.0] {
+        return [f[0] / mass_kg, f[1] / mass_kg];
+    }
+    let (sn, cs) = s.pinion[2].sin_cos();
+    let u = [
+        mass_kg * (cs * com_m[0] - sn * com_m[1]),
+        mass_kg * (sn * com_m[0] + cs * com_m[1]),
+    ];
+    let rotation = crate::lumped::unbalance::Rotation {
+        rate_rad_s: s.pinion_rate[2],
+        nominal_acceleration_rad_s2: 0.0,
+    };
+    crate::lumped::unbalance::mass_centre_accelerations(u, mass_kg, inertia_kg_m2, rotation, [f[0], f[1]], f[2]).0
+}
+
 /// Runs the contact model; `progress` receives the fraction done now and then.
 pub fn simulate_contact(
     model: &ContactModel,
@@ -200,6 +223,7 @@ pub fn simulate_contact(
     }
 
     let (pin, _) = model.bodies();
+    let pinion_com = super::world::mass_centres_m(model)?.0;
     let (xh, yh) = model.loa_frame;
     let motion_every = if opts.motion_rate_hz > 0.0 {
         ((fs / opts.motion_rate_hz).round() as usize).max(1)
@@ -257,7 +281,7 @@ pub fn simulate_contact(
         {
             // This step's interval [i, i + 1) in steps from the first sample.
             let i = step as f64 - first_recorded as f64;
-            let a = [forces.pinion[0] / pin[0], forces.pinion[1] / pin[0]];
+            let a = axis_acceleration(&state, &forces.pinion, pin, pinion_com);
             for (k, w) in window_shares(i, per_sample, samples) {
                 let m = &mut mean_acc[k];
                 m[0] += w * a[0];

@@ -18,6 +18,15 @@
 //! Housings are bodies that only translate in the plane (no collider), on the
 //! bearing and ground spring–dampers of [`super::model`].
 //!
+//! A gear with an unbalance (`<unbalance>`, the lumped models' mass-centre
+//! form) is a body whose centre of mass sits U/m off its axis, with the
+//! inertia I − U²/m about it (parallel axes), and rapier's Newton–Euler of
+//! the rigid body does the rest. The body's origin stays on the axis: the
+//! state is the axis's position and velocity (v_axis = v_c − ω × r_c, r_c
+//! the mass centre from the axis), and the forces, which act at the axis
+//! (bearings, and the mesh's as a force and its moment about the axis), go
+//! to the mass centre with the moment τ − r_c × F.
+//!
 //! The convex pieces are the hulls of the involute part of each tooth (form to
 //! tip circle, `HULL_POINTS_PER_FLANK` points per flank, over the face width).
 //! They only select the pairs to test: a hull differs from the flank by its
@@ -82,6 +91,59 @@ pub struct ContactWorld {
     /// World angle of the mesh frame's x axis (the line of centres), rad.
     frame_rad: f64,
     origin: [f64; 3],
+    /// Mass centres of the pinion and the gear in their body frames, m (zero
+    /// without an unbalance).
+    coms: ([f64; 2], [f64; 2]),
+}
+
+/// The mass centres (pinion, gear) in the body frames of `model`'s mass-centre
+/// unbalances (`lumped::unbalance`: s = U (cos(ψ + φ_u), sin(ψ + φ_u)) in the
+/// LOA frame at body angle ψ; the body frame is the mesh frame at body angle
+/// 0, and the LOA frame's axes are `loa_frame` in it), m. A rotating-force
+/// unbalance is refused: a rigid body has none.
+pub(crate) fn mass_centres_m(model: &ContactModel) -> Result<([f64; 2], [f64; 2]), ContactError> {
+    use crate::lumped::unbalance::mass_centre_vector;
+    use crate::lumped::{UnbalanceForm, UnbalancedBody};
+    let unbalance = &model.lumped.unbalance;
+    if unbalance.iter().any(|u| u.form != UnbalanceForm::MassCentre) {
+        return Err(ContactError::Invalid(
+            "a rotating-force unbalance: the contact model's bodies take an unbalance as their mass centre \
+             off the axis (the mass-centre form)"
+                .into(),
+        ));
+    }
+    let (pin, gear) = model.bodies();
+    let (xh, yh) = model.loa_frame;
+    let local = |body, mass_kg: f64| {
+        let s = mass_centre_vector(unbalance, body, 0.0);
+        [
+            (s[0] * xh[0] + s[1] * yh[0]) / mass_kg,
+            (s[0] * xh[1] + s[1] * yh[1]) / mass_kg,
+        ]
+    };
+    let coms = (
+        local(UnbalancedBody::Pinion, pin[0]),
+        local(UnbalancedBody::Gear, gear[0]),
+    );
+    for (c, [m, i], name) in [(coms.0, pin, "pinion"), (coms.1, gear, "gear")] {
+        if m * (c[0] * c[0] + c[1] * c[1]) >= i {
+            return Err(ContactError::Invalid(format!(
+                "the {name}'s unbalance puts its mass centre {:.3e} m off the axis, beyond its radius of gyration",
+                c[0].hypot(c[1])
+            )));
+        }
+    }
+    Ok(coms)
+}
+
+/// `r` (body frame) turned by the body's world angle: the mass centre from the axis, world, m.
+fn com_from_axis(body: &RigidBody, local: [f64; 2]) -> [f64; 2] {
+    if local == [0.0, 0.0] {
+        return local;
+    }
+    let q = body.rotation();
+    let (s, c) = (2.0 * q.z.atan2(q.w)).sin_cos();
+    [c * local[0] - s * local[1], s * local[0] + c * local[1]]
 }
 
 impl ContactWorld {
@@ -95,11 +157,24 @@ impl ContactWorld {
         let geo = &model.stiffness.geometry;
         let mut handles = Vec::new();
         let mut collider_handles = Vec::new();
-        for (body, side, gg, offset) in [
-            (pin, &model.flanks.pinion, &geo.pinion, model.eccentric_offset_m(true)),
-            (gear, &model.flanks.gear, &geo.gear, model.eccentric_offset_m(false)),
+        let coms = mass_centres_m(model)?;
+        for (body, side, gg, offset, com) in [
+            (
+                pin,
+                &model.flanks.pinion,
+                &geo.pinion,
+                model.eccentric_offset_m(true),
+                coms.0,
+            ),
+            (
+                gear,
+                &model.flanks.gear,
+                &geo.gear,
+                model.eccentric_offset_m(false),
+                coms.1,
+            ),
         ] {
-            let h = bodies.insert(planar_body(body[0], body[1], [0.0; 3]));
+            let h = bodies.insert(planar_body_off_centre(body[0], body[1], [0.0; 3], com));
             let mut pieces = Vec::with_capacity(side.teeth as usize);
             for tooth in 0..side.teeth {
                 let c = side.tooth_centre_rad(tooth);
@@ -175,6 +250,7 @@ impl ContactWorld {
             housings,
             frame_rad: model.centre_line_rad,
             origin: model.origin_m,
+            coms,
         };
         world.set_state(s);
         // A step of zero length runs the collision detection only: the first candidates.
@@ -197,9 +273,9 @@ impl ContactWorld {
 
     /// Places both bodies at state `s`.
     pub fn set_state(&mut self, s: &PairState) {
-        for (h, pos, rate) in [
-            (self.handles.0, s.pinion, s.pinion_rate),
-            (self.handles.1, s.gear, s.gear_rate),
+        for (h, pos, rate, com) in [
+            (self.handles.0, s.pinion, s.pinion_rate, self.coms.0),
+            (self.handles.1, s.gear, s.gear_rate, self.coms.1),
         ] {
             let p = self.to_world([pos[0], pos[1]]);
             let v = self.to_world([rate[0], rate[1]]);
@@ -209,7 +285,9 @@ impl ContactWorld {
                 Rotation::from_rotation_z(pos[2] + self.frame_rad),
             );
             body.set_position(pose, true);
-            body.set_linvel(Vector::new(v[0], v[1], 0.0), true);
+            // Rapier's linear velocity is the mass centre's: v_c = v + ω × r_c.
+            let r = com_from_axis(body, com);
+            body.set_linvel(Vector::new(v[0] - rate[2] * r[1], v[1] + rate[2] * r[0], 0.0), true);
             body.set_angvel(Vector::new(0.0, 0.0, rate[2]), true);
         }
         self.angles = (s.pinion[2], s.gear[2]);
@@ -242,13 +320,17 @@ impl ContactWorld {
     /// The bodies' state in the mesh frame, angles unwrapped from the last read.
     pub fn state(&mut self) -> PairState {
         let mut out = PairState::default();
-        for (i, h) in [self.handles.0, self.handles.1].into_iter().enumerate() {
+        for (i, (h, com)) in [(self.handles.0, self.coms.0), (self.handles.1, self.coms.1)]
+            .into_iter()
+            .enumerate()
+        {
             let body = &self.sets.bodies[h];
             let t = body.translation();
             let p = self.to_mesh([t.x - self.origin[0], t.y - self.origin[1]]);
-            let lv = body.linvel();
-            let v = self.to_mesh([lv.x, lv.y]);
-            let w = body.angvel().z;
+            let (lv, w) = (body.linvel(), body.angvel().z);
+            // The axis's velocity: v = v_c − ω × r_c.
+            let r = com_from_axis(body, com);
+            let v = self.to_mesh([lv.x + w * r[1], lv.y - w * r[0]]);
             let prev = if i == 0 { self.angles.0 } else { self.angles.1 };
             let cumulative = self.unwrapped_angle(h, prev);
             if i == 0 {
@@ -307,13 +389,19 @@ impl ContactWorld {
                 body.add_torque(Vector::new(0.0, 0.0, tau), false);
             }
         }
-        for (h, f) in [(self.handles.0, pinion), (self.handles.1, gear)] {
+        for (h, f, com) in [
+            (self.handles.0, pinion, self.coms.0),
+            (self.handles.1, gear, self.coms.1),
+        ] {
             let fw = self.to_world([f[0], f[1]]);
             let body = &mut self.sets.bodies[h];
+            // Rapier takes the force at the mass centre and the torque about
+            // it: the moment about the axis less r_c × F.
+            let r = com_from_axis(body, com);
             body.reset_forces(false);
             body.reset_torques(false);
             body.add_force(Vector::new(fw[0], fw[1], 0.0), false);
-            body.add_torque(Vector::new(0.0, 0.0, f[2]), false);
+            body.add_torque(Vector::new(0.0, 0.0, f[2] - (r[0] * fw[1] - r[1] * fw[0])), false);
         }
         self.sets.step(&self.hook);
     }
@@ -385,13 +473,21 @@ pub(crate) fn unwrapped_angle(body: &RigidBody, frame_rad: f64, prev: f64) -> f6
 /// locked) with mass `mass_kg` and polar inertia `inertia_kg_m2` about z, at
 /// rest at `at_m`.
 pub(crate) fn planar_body(mass_kg: f64, inertia_kg_m2: f64, at_m: [f64; 3]) -> RigidBody {
+    planar_body_off_centre(mass_kg, inertia_kg_m2, at_m, [0.0; 2])
+}
+
+/// [`planar_body`] whose mass centre sits at `com_m` in its body frame (its
+/// origin, the axis, at `at_m`), `inertia_kg_m2` about the axis: about the
+/// mass centre it has I − m |r_c|² (parallel axes).
+pub(crate) fn planar_body_off_centre(mass_kg: f64, inertia_kg_m2: f64, at_m: [f64; 3], com_m: [f64; 2]) -> RigidBody {
+    let ic = inertia_kg_m2 - mass_kg * (com_m[0] * com_m[0] + com_m[1] * com_m[1]);
     RigidBodyBuilder::dynamic()
         .translation(Vector::new(at_m[0], at_m[1], at_m[2]))
         .locked_axes(LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y)
         .additional_mass_properties(MassProperties::new(
-            Vector::ZERO,
+            Vector::new(com_m[0], com_m[1], 0.0),
             mass_kg,
-            Vector::new(inertia_kg_m2, inertia_kg_m2, inertia_kg_m2),
+            Vector::new(ic, ic, ic),
         ))
         .can_sleep(false)
         .build()

@@ -137,7 +137,7 @@ pub const CATALOGUE: [CatalogueEntry; 12] = [
     CatalogueEntry {
         name: "mass_unbalance",
         parameters: &[("shaft", ""), ("unbalance_kg_m", "kg·m"), ("phase_deg", "deg"), ("form", "")],
-        switch: "model option (lumped::MassUnbalance), in two forms fitted side by side: `rotating_force`, U Ω² on the gear centre at the nominal angle; `mass_centre`, the body's mass centre U/m off its axis (Newton–Euler, torsion coupled)",
+        switch: "model option (lumped::MassUnbalance), in two forms fitted side by side: `rotating_force`, U Ω² on the gear centre at the nominal angle; `mass_centre`, the body's mass centre U/m off its axis (Newton–Euler, torsion coupled); in a scene `<unbalance gear unbalance phase>` (the mass-centre form, in every lumped model and the contact model)",
         signature: "rotating force: order 1 of the shaft in both radial axes, a quarter period apart, no mesh sidebands to first order; mass centre: the same order 1 and, above it, U θ̈/m at the mesh harmonics ± 1 of the shaft",
         fittable: true,
     },

@@ -215,8 +215,8 @@ impl ModelSpec {
             |e: crate::lumped::LumpedError| DiagnoseError::Model(format!("model of {}: {e}", rig.source().display()));
         match self.model {
             ModelChoice::Contact => Err(DiagnoseError::Model(
-                "the contact model cannot diagnose yet: it runs at constant speed (no speed schedule, no \
-                 unbalance force); diagnose with lumped6, lumped8, lumped12 or lumped18"
+                "the contact model cannot diagnose yet: it runs at constant speed (no speed schedule) and \
+                 its unbalance is the mass-centre form only; diagnose with lumped6, lumped8, lumped12 or lumped18"
                     .into(),
             )),
             ModelChoice::Train => Err(DiagnoseError::Model(
@@ -227,7 +227,7 @@ impl ModelSpec {
                     .time(0, || Lumped6::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
-                m.unbalance = self.unbalance.clone();
+                m.unbalance.extend(self.unbalance.iter().cloned());
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
             ModelChoice::Lumped8 => {
@@ -235,7 +235,7 @@ impl ModelSpec {
                     .time(0, || Lumped8::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
                 m.pair.set_speed_schedule(self.schedule);
-                m.pair.unbalance = self.unbalance.clone();
+                m.pair.unbalance.extend(self.unbalance.iter().cloned());
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
             ModelChoice::Lumped12 => {
@@ -243,7 +243,7 @@ impl ModelSpec {
                     .time(0, || lumped12_from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
-                m.unbalance = self.unbalance.clone();
+                m.unbalance.extend(self.unbalance.iter().cloned());
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
             ModelChoice::Lumped18 => {
@@ -256,7 +256,7 @@ impl ModelSpec {
                     .time(0, || Lumped18::from_rig(&rig, &self.mesh, &tvms))
                     .map_err(err)?;
                 m.set_speed_schedule(self.schedule);
-                m.unbalance = self.unbalance.clone();
+                m.unbalance.extend(self.unbalance.iter().cloned());
                 self.run(&m, &rig, samples, sample_rate_hz)
             }
         }

@@ -30,8 +30,8 @@ use super::lumped6::{Lumped6, Lumped6Params};
 use super::lumped8::{Lumped8, Lumped8Params};
 use super::mesh_force::StiffnessSource;
 use super::{
-    GearBody, LumpedError, MeshGeometryChoice, MeshParams, OperatingPoint, RadialSupport, SpeedSchedule,
-    TorsionalCoupling,
+    GearBody, LumpedError, MassUnbalance, MeshGeometryChoice, MeshParams, OperatingPoint, RadialSupport, SpeedSchedule,
+    TorsionalCoupling, UnbalanceForm, UnbalancedBody,
 };
 use crate::scene::{Bearing, BearingStiffness, Mesh, Rig, Support};
 use crate::stiffness::{MeshStiffness, TvmsOptions};
@@ -55,6 +55,27 @@ pub(crate) fn link_of_gear<'a>(rig: &'a Rig, gear: &str) -> Result<&'a str, Lump
     rig.gear(gear)
         .map(|g| g.link.as_str())
         .ok_or_else(|| invalid(rig, format!("no gear `{gear}`")))
+}
+
+/// The scene's `<unbalance>` of the mesh's pinion and gear, as the rigid
+/// bodies' mass centres off their axes ([`UnbalanceForm::MassCentre`]: the
+/// physics of a body whose mass centre is off its axis, Newton–Euler).
+pub(crate) fn scene_unbalances(rig: &Rig, mesh: &Mesh) -> Vec<MassUnbalance> {
+    [
+        (&mesh.spec.pinion.name, UnbalancedBody::Pinion),
+        (&mesh.spec.gear.name, UnbalancedBody::Gear),
+    ]
+    .into_iter()
+    .filter_map(|(name, body)| {
+        let u = rig.gear(name)?.unbalance?;
+        Some(MassUnbalance {
+            body,
+            unbalance_kg_m: u.unbalance_kg_m,
+            phase_rad: u.phase_rad,
+            form: UnbalanceForm::MassCentre,
+        })
+    })
+    .collect()
 }
 
 pub(crate) fn body(rig: &Rig, link: &str) -> Result<GearBody, LumpedError> {
@@ -214,7 +235,9 @@ pub(crate) fn lumped6_on_supports(
 ) -> Result<Lumped6, LumpedError> {
     let mesh = mesh_of(rig, mesh_name)?;
     let (src, params, operating) = mesh_and_drive(rig, mesh, tvms)?;
-    Lumped6::new(pair_params_on(rig, mesh, operating, params, supports)?, src)
+    let mut model = Lumped6::new(pair_params_on(rig, mesh, operating, params, supports)?, src)?;
+    model.unbalance = scene_unbalances(rig, mesh);
+    Ok(model)
 }
 
 impl Lumped6 {
@@ -250,6 +273,7 @@ impl Lumped6 {
         let mut model = Lumped6::new(pair_params(rig, mesh, operating, params)?, src)?;
         model.set_mesh_geometry(geometry, &mesh.spec, tvms)?;
         model.set_ball_bearings(ball_bearings_of(rig, mesh)?)?;
+        model.unbalance = scene_unbalances(rig, mesh);
         Ok(model)
     }
 }
@@ -339,6 +363,7 @@ fn lumped8_with(
     };
     let mut model = Lumped8::new(params, src)?;
     model.set_ball_bearings(balls)?;
+    model.pair.unbalance = scene_unbalances(rig, mesh);
     Ok(model)
 }
 
@@ -432,6 +457,7 @@ pub fn lumped12_from_rig(rig: &Rig, mesh_name: &str, tvms: &TvmsOptions) -> Resu
     };
     let mut model = Lumped12::new(p, src)?;
     model.set_ball_bearings([pinion_laws, gear_laws])?;
+    model.unbalance = scene_unbalances(rig, mesh);
     Ok(model)
 }
 
@@ -491,6 +517,7 @@ impl Lumped18 {
         };
         let mut model = Lumped18::new(p, src)?;
         model.set_ball_bearings([pinion_laws, gear_laws])?;
+        model.unbalance = scene_unbalances(rig, mesh);
         Ok(model)
     }
 }

@@ -28,6 +28,7 @@ pub(crate) const BLOCK_TAGS: &[&str] = &[
     "probe",
     "fault",
     "eccentricity",
+    "unbalance",
 ];
 
 /// A `<gear>` as written: its spec and its link.

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use roxmltree::Node;
 
 use super::error::Problem;
+use super::rig::GearUnbalance;
 use super::units::Dimension as D;
 use super::xml::{Elem, Result};
 use crate::gear::{
@@ -18,6 +19,8 @@ use crate::gear::{
 pub(crate) const FAULT_ATTRS: &[&str] = &["gear", "tooth"];
 /// Attributes of `<eccentricity>`.
 pub(crate) const ECCENTRICITY_ATTRS: &[&str] = &["gear", "eccentricity", "phase"];
+/// Attributes of `<unbalance>`.
+pub(crate) const UNBALANCE_ATTRS: &[&str] = &["gear", "unbalance", "phase"];
 
 /// Reads the tooth selection (`"all"` or an index below z).
 fn tooth(el: &Elem, geo: &GearGeometry) -> Result<TeethSelection> {
@@ -355,6 +358,15 @@ pub(crate) fn eccentricity(el: &Elem) -> Result<Eccentricity> {
     el.children(&[])?;
     Ok(Eccentricity {
         eccentricity_m: el.non_negative("eccentricity", D::Length)?,
+        phase_rad: el.opt_quantity("phase", D::Angle)?.unwrap_or(0.0),
+    })
+}
+
+/// Reads `<unbalance gear unbalance [phase]>`.
+pub(crate) fn unbalance(el: &Elem) -> Result<GearUnbalance> {
+    el.children(&[])?;
+    Ok(GearUnbalance {
+        unbalance_kg_m: el.non_negative("unbalance", D::Unbalance)?,
         phase_rad: el.opt_quantity("phase", D::Angle)?.unwrap_or(0.0),
     })
 }

@@ -24,8 +24,8 @@ use std::path::Path;
 
 pub use error::{Location, Problem, SceneError};
 pub use rig::{
-    Axis, Bearing, BearingStiffness, Coupling, Drive, Gear, HertzBearing, Housing, InertiaRole, Joint, JointKind, Link,
-    Mesh, Probe, ProbeKind, Rig, RotorInertia, Shaft, ShaftSegment, Support,
+    Axis, Bearing, BearingStiffness, Coupling, Drive, Gear, GearUnbalance, HertzBearing, Housing, InertiaRole, Joint,
+    JointKind, Link, Mesh, Probe, ProbeKind, Rig, RotorInertia, Shaft, ShaftSegment, Support,
 };
 pub use units::{parse_quantity, Dimension, UnitError};
 

@@ -67,6 +67,23 @@ pub struct Gear {
     pub link: String,
     /// Faults and deviations of its teeth (healthy when empty).
     pub faults: ToothFaults,
+    /// Its mass unbalance (`<unbalance>`), if any.
+    pub unbalance: Option<GearUnbalance>,
+}
+
+/// A gear body's mass unbalance (`<unbalance gear unbalance phase>`): its mass
+/// centre U/m off the shaft axis (ISO 21940-1 §3.2: U = m e). The models take
+/// it as the rigid body's mass centre (`lumped::UnbalanceForm::MassCentre`;
+/// in the contact model, the rapier body's centre of mass).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearUnbalance {
+    /// Unbalance U, kg·m.
+    pub unbalance_kg_m: f64,
+    /// Its direction on the body, rad: counter-clockwise about the shaft
+    /// axis z (x towards y) from the body's angle-0 line, whichever way the
+    /// body turns — `lumped::MassUnbalance::phase_rad`, and the diagnosis's
+    /// `mass_unbalance` `phase_deg`.
+    pub phase_rad: f64,
 }
 
 /// One gear mesh: the validated `MeshSpec` (carrying copies of its gears'

@@ -43,6 +43,8 @@ pub enum Dimension {
     /// Linear acceleration, SI unit m/s² (a recording's accelerometers; g is
     /// the standard 9.80665 m/s², ISO 80000-3).
     Acceleration,
+    /// Mass unbalance U = m e (ISO 21940-1 §3.2), SI unit kg·m.
+    Unbalance,
     /// A pure number: no unit allowed.
     Dimensionless,
 }
@@ -65,6 +67,7 @@ impl Dimension {
             Dimension::TorsionalStiffness => "torsional stiffness",
             Dimension::TorsionalDamping => "torsional damping",
             Dimension::Acceleration => "acceleration",
+            Dimension::Unbalance => "mass unbalance",
             Dimension::Dimensionless => "dimensionless number",
         }
     }
@@ -118,6 +121,7 @@ impl Dimension {
                 ("g_n", 9.80665),
                 ("mg", 9.80665e-3),
             ],
+            Dimension::Unbalance => &[("kg*m", 1.0), ("kg*mm", 1e-3), ("g*mm", 1e-6), ("g*m", 1e-3)],
             Dimension::Dimensionless => &[],
         }
     }

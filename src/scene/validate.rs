@@ -9,8 +9,8 @@ use roxmltree::Node;
 
 use super::error::Problem;
 use super::extension::{self, BearingElem, GearElem, MeshElem};
-use super::faults::{self, ECCENTRICITY_ATTRS, FAULT_ATTRS};
-use super::rig::{Gear, JointKind, Mesh, Probe, ProbeKind, Rig, Support};
+use super::faults::{self, ECCENTRICITY_ATTRS, FAULT_ATTRS, UNBALANCE_ATTRS};
+use super::rig::{Gear, GearUnbalance, JointKind, Mesh, Probe, ProbeKind, Rig, Support};
 use super::urdf::{unknown, UrdfPart};
 use super::xml::{Elem, Result};
 use crate::gear::{GearGeometry, GeometryError, MeshGeometry, MeshSpec, ToothFaults};
@@ -67,6 +67,7 @@ fn allowed_attrs(tag: &str) -> &'static [&'static str] {
         ],
         "fault" => FAULT_ATTRS,
         "eccentricity" => ECCENTRICITY_ATTRS,
+        "unbalance" => UNBALANCE_ATTRS,
         _ => &[],
     }
 }
@@ -177,6 +178,18 @@ pub(crate) fn build(block: Node, file: &Path, urdf: UrdfPart) -> Result<Rig> {
                     )),
                 ));
             }
+            let off_axis = l.centre_of_mass_m.x.hypot(l.centre_of_mass_m.y);
+            if off_axis > 0.0 {
+                return Err(el.err(
+                    Some("link"),
+                    Problem::Inconsistent(format!(
+                        "link `{}` carries the gear and its <inertial><origin xyz> puts the centre of mass {off_axis:e} m \
+                         off the shaft axis; the models put it on the axis: give it as \
+                         <unbalance gear=\"{}\" unbalance=\"… kg*m\" phase=\"… deg\"/>",
+                        l.name, g.spec.name
+                    )),
+                ));
+            }
         }
         check_rotates_about_z(&el, &g.link, &urdf, file)?;
         let geo = GearGeometry::new(&g.spec).map_err(|e| el.err(Some(gear_attribute(&e)), Problem::Geometry(e)))?;
@@ -206,6 +219,17 @@ pub(crate) fn build(block: Node, file: &Path, urdf: UrdfPart) -> Result<Rig> {
             ));
         }
         faults[i].eccentricity = Some(faults::eccentricity(&el)?);
+    }
+    let mut unbalances: Vec<Option<GearUnbalance>> = vec![None; gears.len()];
+    for el in of("unbalance") {
+        let i = gear_index(&el)?;
+        if unbalances[i].is_some() {
+            return Err(el.err(
+                Some("gear"),
+                Problem::Inconsistent(format!("gear `{}` already has an <unbalance>", gears[i].1.spec.name)),
+            ));
+        }
+        unbalances[i] = Some(faults::unbalance(&el)?);
     }
 
     // Meshes, each checked to mesh.
@@ -365,10 +389,12 @@ pub(crate) fn build(block: Node, file: &Path, urdf: UrdfPart) -> Result<Rig> {
     let gears = gears
         .into_iter()
         .zip(faults)
-        .map(|((_, g, _), faults)| Gear {
+        .zip(unbalances)
+        .map(|(((_, g, _), faults), unbalance)| Gear {
             spec: g.spec,
             link: g.link,
             faults,
+            unbalance,
         })
         .collect();
     Ok(Rig {

@@ -121,5 +121,6 @@
       <broken height_lost="2 mm" face_start="0.5"/>
     </fault>
     <eccentricity gear="wheel2" eccentricity="20 um" phase="90 deg"/>
+    <unbalance gear="pinion2" unbalance="50 g*mm" phase="30 deg"/>
   </geartwin>
 </robot>
