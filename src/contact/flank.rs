@@ -26,6 +26,9 @@
 //!   teeth, or the premature contact of deviated ones): the gap of a corner
 //!   point Q is its distance along the mating involute's normal through Q,
 //!   ℓ − r_b t*, with ℓ = √(|Q − O|² − r_b²) the tangent length from Q;
+//! - a tooth broken above r′ ends its involute there: past it its edge is a
+//!   corner like the tip's, the flank's point at roll √(r′² − r_b²)
+//!   ([`MeshFlanks::edge_contact`]);
 //! - the coast flanks are the mirror images (reflection y → −y turns them into
 //!   drive flanks), reached through the backlash.
 //!
@@ -142,9 +145,11 @@ impl FlankSide {
         s >= self.form_roll_m && s <= self.tip_roll_m
     }
 
-    /// The tip corner of the drive flank of `tooth`, m.
-    fn tip_corner(&self, pose: &Pose2, tooth: u32) -> [f64; 2] {
-        let t = self.tip_roll_m / self.base_radius_m;
+    /// The point of the drive flank of `tooth` at roll length `roll_m`: its
+    /// tip corner at the tip roll, a break edge's corner where a tooth broken
+    /// there ends its involute, m.
+    fn corner_at(&self, pose: &Pose2, tooth: u32, roll_m: f64) -> [f64; 2] {
+        let t = roll_m / self.base_radius_m;
         let tau = self.origin_rad(pose, tooth) - t;
         let (s, c) = tau.sin_cos();
         let rb = self.base_radius_m;
@@ -328,15 +333,7 @@ fn contact(
     dev_p: &dyn Fn(f64) -> f64,
     dev_g: &dyn Fn(f64) -> f64,
 ) -> Option<FlankContact> {
-    let line = Line::of(pin, gear, p, g)?;
-    let sp = pin.base_radius_m * wrap(pin.origin_rad(p, tp) - line.tau_rad);
-    let sg = gear.base_radius_m * wrap(gear.origin_rad(g, tg) - line.tau_rad - PI);
-    // Flanks one base pitch apart along the line belong to neighbouring teeth:
-    // the gear flank facing the pinion's is the one within half a pitch of it.
-    let pitch = TAU * pin.base_radius_m / pin.teeth as f64;
-    if (line.length_m - sp - sg).abs() > 0.5 * pitch {
-        return None;
-    }
+    let (line, sp, sg) = facing_rolls(pin, gear, p, g, tp, tg)?;
     if pin.on_flank(sp) && gear.on_flank(sg) {
         return Some(FlankContact {
             gap_m: line.length_m - sp - sg - dev_p(sp) - dev_g(sg),
@@ -349,34 +346,114 @@ fn contact(
     }
     if sg > gear.tip_roll_m && sp < pin.tip_roll_m {
         // The gear's tip corner against the pinion's flank (approach side).
-        let (gap, q, n, roll) = corner(gear, g, tg, pin, p, tp, dev_p)?;
-        return Some(FlankContact {
-            gap_m: gap - dev_g(gear.tip_roll_m),
-            point_m: q,
-            normal: n,
-            pinion_roll_m: roll,
-            gear_roll_m: gear.tip_roll_m,
-            kind: ContactKind::GearCorner,
-        });
+        return corner_contact((pin, gear), (p, g), (tp, tg), (false, gear.tip_roll_m), (dev_p, dev_g));
     }
     if sp > pin.tip_roll_m && sg < gear.tip_roll_m {
-        // The pinion's tip corner against the gear's flank (recess side); the
-        // gear flank's outward normal n pushes the pinion, so the gear gets −n.
-        let (gap, q, n, roll) = corner(pin, p, tp, gear, g, tg, dev_g)?;
-        return Some(FlankContact {
-            gap_m: gap - dev_p(pin.tip_roll_m),
-            point_m: q,
-            normal: [-n[0], -n[1]],
-            pinion_roll_m: pin.tip_roll_m,
-            gear_roll_m: roll,
-            kind: ContactKind::PinionCorner,
-        });
+        // The pinion's tip corner against the gear's flank (recess side).
+        return corner_contact((pin, gear), (p, g), (tp, tg), (true, pin.tip_roll_m), (dev_p, dev_g));
     }
     None
 }
 
-/// The tip corner of tooth `tt` of `tip` against the drive flank of tooth `tf`
-/// of `flank`: (gap less the flank's deviation, corner point, the flank's
+/// The current line of action and the rolls on it of the drive flanks of
+/// pinion tooth `tp` and gear tooth `tg`, where they face each other: flanks
+/// one base pitch apart along the line belong to neighbouring teeth, so the
+/// gear flank facing the pinion's is the one within half a pitch of it.
+fn facing_rolls(pin: &FlankSide, gear: &FlankSide, p: &Pose2, g: &Pose2, tp: u32, tg: u32) -> Option<(Line, f64, f64)> {
+    let line = Line::of(pin, gear, p, g)?;
+    let sp = pin.base_radius_m * wrap(pin.origin_rad(p, tp) - line.tau_rad);
+    let sg = gear.base_radius_m * wrap(gear.origin_rad(g, tg) - line.tau_rad - PI);
+    let pitch = TAU * pin.base_radius_m / pin.teeth as f64;
+    ((line.length_m - sp - sg).abs() <= 0.5 * pitch).then_some((line, sp, sg))
+}
+
+/// The corner at roll `corner_roll_m` of pinion tooth `tp` (`on_pinion`) or
+/// of gear tooth `tg` against the other's drive flank (a tip corner, or a
+/// broken tooth's edge), with both flanks' deviations; the mating flank's
+/// outward normal n pushes the corner, so a pinion corner's contact normal
+/// (on the gear) is −n.
+fn corner_contact(
+    (pin, gear): (&FlankSide, &FlankSide),
+    (p, g): (&Pose2, &Pose2),
+    (tp, tg): (u32, u32),
+    (on_pinion, corner_roll_m): (bool, f64),
+    (dev_p, dev_g): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
+) -> Option<FlankContact> {
+    if on_pinion {
+        let (gap, q, n, roll) = corner(pin, p, tp, corner_roll_m, gear, g, tg, dev_g)?;
+        Some(FlankContact {
+            gap_m: gap - dev_p(corner_roll_m),
+            point_m: q,
+            normal: [-n[0], -n[1]],
+            pinion_roll_m: corner_roll_m,
+            gear_roll_m: roll,
+            kind: ContactKind::PinionCorner,
+        })
+    } else {
+        let (gap, q, n, roll) = corner(gear, g, tg, corner_roll_m, pin, p, tp, dev_p)?;
+        Some(FlankContact {
+            gap_m: gap - dev_g(corner_roll_m),
+            point_m: q,
+            normal: n,
+            pinion_roll_m: roll,
+            gear_roll_m: corner_roll_m,
+            kind: ContactKind::GearCorner,
+        })
+    }
+}
+
+/// The corner of a broken tooth's edge against the mating drive flank: the
+/// edge's contact, the broken tooth's conjugate roll on the current line of
+/// action and the line's length T1T2, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeContact {
+    /// The corner's contact (kind `PinionCorner` for a pinion tooth's edge,
+    /// `GearCorner` for a gear tooth's).
+    pub contact: FlankContact,
+    /// Roll length of the broken tooth's flank on the line of action, m.
+    pub conjugate_roll_m: f64,
+    /// Length of the line of action T1T2, m.
+    pub loa_length_m: f64,
+}
+
+impl MeshFlanks {
+    /// The break edge of pinion tooth `tp` (its involute ending at roll
+    /// `edge_roll_m`, `on_pinion`) or of gear tooth `tg` against the other's
+    /// drive flank, once the line of action has run past the edge on the
+    /// broken tooth (its conjugate point lies on material that is gone) and
+    /// while the mating flank's involute still faces the corner; the gap is
+    /// the corner's distance along the mating involute's normal, as a tip
+    /// corner's ([`ContactKind`]), less the mating flank's deviation.
+    pub fn edge_contact(
+        &self,
+        (p, g): (&Pose2, &Pose2),
+        (tp, tg): (u32, u32),
+        (on_pinion, edge_roll_m): (bool, f64),
+        (dev_p, dev_g): (&dyn Fn(f64) -> f64, &dyn Fn(f64) -> f64),
+    ) -> Option<EdgeContact> {
+        let (pin, gear) = (&self.pinion, &self.gear);
+        let (line, sp, sg) = facing_rolls(pin, gear, p, g, tp, tg)?;
+        // Past the edge on the broken tooth, the mate still on its involute.
+        let (own, mate, mate_tip) = if on_pinion {
+            (sp, sg, gear.tip_roll_m)
+        } else {
+            (sg, sp, pin.tip_roll_m)
+        };
+        if !(own > edge_roll_m && mate < mate_tip) {
+            return None;
+        }
+        let contact = corner_contact((pin, gear), (p, g), (tp, tg), (on_pinion, edge_roll_m), (dev_p, dev_g))?;
+        Some(EdgeContact {
+            contact,
+            conjugate_roll_m: own,
+            loa_length_m: line.length_m,
+        })
+    }
+}
+
+/// The corner at roll `corner_roll_m` (its tip, or a break edge) of tooth `tt`
+/// of `tip` against the drive flank of tooth `tf` of `flank`: (gap less the
+/// flank's deviation, corner point, the flank's
 /// outward normal, roll length of the foot on the flank); None where the foot
 /// is off the flank's involute.
 #[allow(clippy::too_many_arguments)]
@@ -384,12 +461,13 @@ fn corner(
     tip: &FlankSide,
     tip_pose: &Pose2,
     tt: u32,
+    corner_roll_m: f64,
     flank: &FlankSide,
     flank_pose: &Pose2,
     tf: u32,
     dev_flank: &dyn Fn(f64) -> f64,
 ) -> Option<(f64, [f64; 2], [f64; 2], f64)> {
-    let q = tip.tip_corner(tip_pose, tt);
+    let q = tip.corner_at(tip_pose, tt, corner_roll_m);
     let (gap, roll, n) = flank.point_gap(flank_pose, tf, q)?;
     flank.on_flank(roll).then(|| (gap - dev_flank(roll), q, n, roll))
 }

@@ -283,6 +283,8 @@ pub struct ContactModel {
     pub lumped: Lumped6,
     /// The flanks.
     pub flanks: MeshFlanks,
+    /// The broken teeth's edges.
+    edges: super::tooth_law::BreakEdges,
     /// Stiffness tables (pair-resolved TVMS).
     pub stiffness: MeshStiffness,
     table: PairTable,
@@ -409,6 +411,7 @@ impl ContactModel {
             flanks,
             backlash_m: lumped.params.mesh.backlash_m.unwrap_or(0.0),
             lumped,
+            edges: super::tooth_law::BreakEdges::of(&stiffness),
             table,
             links,
             origin_m: po,
@@ -669,6 +672,7 @@ impl ContactModel {
             damping_n_s_per_m: self.lumped.mesh.damping_n_s_per_m,
             friction_coefficient: self.lumped.mesh.friction_coefficient,
             eccentric_offsets_m: self.eccentric_offsets_m,
+            edges: &self.edges,
         }
     }
 

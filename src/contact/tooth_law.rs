@@ -38,6 +38,59 @@ pub(crate) struct ToothLaw<'a> {
     pub friction_coefficient: f64,
     /// Toothing centres' offsets from the rotation axes in the body frames, m.
     pub eccentric_offsets_m: ([f64; 2], [f64; 2]),
+    /// The broken teeth's edges.
+    pub edges: &'a BreakEdges,
+}
+
+/// The break edges of a mesh's broken teeth: where a tooth broken above r′
+/// ends its involute (roll √(r′² − r_b²) on its own flank), its edge is a
+/// corner that carries on past the end of its conjugate contact, as a tip
+/// corner does past the path's end (the lumped mesh element's `BreakEdge`,
+/// session 11). Its stiffness is the pair's a table step inside the intact
+/// involute less what the pair table still holds at the conjugate roll (the
+/// C¹ tables ramp to zero across the edge), so that the load passes from the
+/// conjugate contact to the edge without a step; the PEM slice broken at r′
+/// is the whole slice at r′ (the load's lever ends there).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BreakEdges {
+    /// (tooth, edge roll on its flank, m) of the pinion's broken teeth.
+    pub pinion: Vec<(u32, f64)>,
+    /// The same for the gear.
+    pub gear: Vec<(u32, f64)>,
+    /// How far inside the intact involute the tables' ramp across an edge may begin, m.
+    pub ramp_m: f64,
+}
+
+impl BreakEdges {
+    /// The edges of the broken teeth of `ms` (one per tooth and radius, where
+    /// the radius cuts the involute above the form circle and below the tip).
+    pub fn of(ms: &MeshStiffness) -> Self {
+        let g = &ms.geometry;
+        fn side<'m>(
+            gear: &crate::gear::GearGeometry,
+            model: &dyn Fn(u32) -> &'m crate::stiffness::ToothModel,
+        ) -> Vec<(u32, f64)> {
+            let mut out: Vec<(u32, f64)> = Vec::new();
+            for tooth in 0..gear.teeth {
+                let m = model(tooth);
+                for r in (0..m.slices()).filter_map(|sl| m.broken_above_radius_m(sl)) {
+                    if r <= gear.form_radius_m || r >= gear.tip_radius_m {
+                        continue;
+                    }
+                    let roll = (r * r - gear.base_radius_m.powi(2)).sqrt();
+                    if !out.iter().any(|&(t, s)| t == tooth && (s - roll).abs() < 1e-12) {
+                        out.push((tooth, roll));
+                    }
+                }
+            }
+            out
+        }
+        BreakEdges {
+            pinion: side(&g.pinion, &|t| ms.pinion_tooth_model(t)),
+            gear: side(&g.gear, &|t| ms.gear_tooth_model(t)),
+            ramp_m: crate::lumped::mesh_force::edge_ramp_m(g.start_roll_m, g.end_roll_m),
+        }
+    }
 }
 
 impl ToothLaw<'_> {
@@ -61,44 +114,32 @@ impl ToothLaw<'_> {
     /// `out`: its contacts, the forces on both bodies and the mesh force.
     pub(crate) fn tooth_forces(&self, s: &PairState, drive: &[(u32, u32)], coast: &[(u32, u32)], out: &mut PairForces) {
         let (p, g) = self.toothing_poses(s);
-        let ms = self.stiffness;
         for (pairs, is_drive) in [(drive, true), (coast, false)] {
             for &(tp, tg) in pairs {
                 let c = if is_drive {
-                    let dev_p = |roll: f64| {
-                        if self.has_deviations.0 {
-                            ms.profile_errors_m(&pair(tp, tg, roll, 0.0)).0
-                        } else {
-                            0.0
-                        }
-                    };
-                    let dev_g = |roll: f64| {
-                        if self.has_deviations.1 {
-                            ms.profile_errors_m(&pair(tp, tg, 0.0, roll)).1
-                        } else {
-                            0.0
-                        }
-                    };
+                    let (dev_p, dev_g) = (self.deviation(tp, tg, true), self.deviation(tp, tg, false));
                     self.flanks.drive_contact(&p, &g, tp, tg, &dev_p, &dev_g)
                 } else {
                     self.flanks.coast_contact(&p, &g, tp, tg, self.backlash_m)
                 };
-                let Some(c) = c else { continue };
-                if c.gap_m >= 0.0 || (!self.corner_contact && c.kind != ContactKind::Conjugate) {
-                    continue;
+                if let Some(c) = c {
+                    if c.gap_m < 0.0 && (self.corner_contact || c.kind == ContactKind::Conjugate) {
+                        let k = self.table.pair_stiffness(&pair(tp, tg, c.pinion_roll_m, c.gear_roll_m));
+                        if k > 0.0 {
+                            out.contacts.push(LoadedToothContact {
+                                contact: c,
+                                teeth: (tp, tg),
+                                drive: is_drive,
+                                stiffness_n_per_m: k,
+                                normal_force_n: 0.0,
+                                friction_force_n: 0.0,
+                            });
+                        }
+                    }
                 }
-                let k = self.table.pair_stiffness(&pair(tp, tg, c.pinion_roll_m, c.gear_roll_m));
-                if k <= 0.0 {
-                    continue;
+                if is_drive && self.corner_contact {
+                    self.edge_forces(&p, &g, tp, tg, out);
                 }
-                out.contacts.push(LoadedToothContact {
-                    contact: c,
-                    teeth: (tp, tg),
-                    drive: is_drive,
-                    stiffness_n_per_m: k,
-                    normal_force_n: 0.0,
-                    friction_force_n: 0.0,
-                });
             }
         }
         let k_sum: f64 = out.contacts.iter().map(|c| c.stiffness_n_per_m).sum();
@@ -129,6 +170,63 @@ impl ToothLaw<'_> {
             add_force(&mut out.gear, s.gear, pt, f);
             add_force(&mut out.pinion, s.pinion, pt, [-f[0], -f[1]]);
             out.mesh_force_n += if lc.drive { f_n } else { -f_n };
+        }
+    }
+}
+
+impl ToothLaw<'_> {
+    /// The profile deviation (material added along the normal, m) of the
+    /// pinion's (`pinion`) or the gear's drive flank of the pair (`tp`, `tg`)
+    /// at a roll length on it.
+    fn deviation(&self, tp: u32, tg: u32, pinion: bool) -> impl Fn(f64) -> f64 + '_ {
+        let has = if pinion {
+            self.has_deviations.0
+        } else {
+            self.has_deviations.1
+        };
+        move |roll: f64| match (has, pinion) {
+            (false, _) => 0.0,
+            (true, true) => self.stiffness.profile_errors_m(&pair(tp, tg, roll, 0.0)).0,
+            (true, false) => self.stiffness.profile_errors_m(&pair(tp, tg, 0.0, roll)).1,
+        }
+    }
+
+    /// The loaded break-edge contacts of the drive pair (`tp`, `tg`) at the
+    /// toothing poses `p`, `g` ([`BreakEdges`]), pushed to `out.contacts`.
+    fn edge_forces(&self, p: &Pose2, g: &Pose2, tp: u32, tg: u32, out: &mut PairForces) {
+        let edges = self.edges.pinion.iter().filter(|e| e.0 == tp).map(|e| (true, e.1));
+        let edges = edges.chain(self.edges.gear.iter().filter(|e| e.0 == tg).map(|e| (false, e.1)));
+        for (on_pinion, edge_roll) in edges {
+            let (dev_p, dev_g) = (self.deviation(tp, tg, true), self.deviation(tp, tg, false));
+            let Some(e) = self
+                .flanks
+                .edge_contact((p, g), (tp, tg), (on_pinion, edge_roll), (&dev_p, &dev_g))
+            else {
+                continue;
+            };
+            if e.contact.gap_m >= 0.0 {
+                continue;
+            }
+            // The pair's stiffness along the line with the broken tooth at roll s.
+            let l = e.loa_length_m;
+            let at = |s: f64| {
+                if on_pinion {
+                    self.table.pair_stiffness(&pair(tp, tg, s, l - s))
+                } else {
+                    self.table.pair_stiffness(&pair(tp, tg, l - s, s))
+                }
+            };
+            let k = (at(edge_roll - self.edges.ramp_m) - at(e.conjugate_roll_m)).max(0.0);
+            if k > 0.0 {
+                out.contacts.push(LoadedToothContact {
+                    contact: e.contact,
+                    teeth: (tp, tg),
+                    drive: true,
+                    stiffness_n_per_m: k,
+                    normal_force_n: 0.0,
+                    friction_force_n: 0.0,
+                });
+            }
         }
     }
 }

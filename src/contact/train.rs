@@ -63,6 +63,7 @@ pub struct TrainMeshContact {
     /// Stiffness tables (pair-resolved TVMS) and profile deviations.
     pub stiffness: MeshStiffness,
     table: PairTable,
+    edges: super::tooth_law::BreakEdges,
     has_deviations: (bool, bool),
     /// Backlash, m (default 0).
     pub backlash_m: f64,
@@ -185,6 +186,7 @@ impl ContactTrain {
             meshes.push(TrainMeshContact {
                 flanks: MeshFlanks::new(&stiffness.geometry),
                 has_deviations: stiffness.has_profile_deviations(),
+                edges: super::tooth_law::BreakEdges::of(&stiffness),
                 table,
                 backlash_m: tm.coupling.backlash_m.unwrap_or(0.0),
                 axes: (ex, ey),
@@ -213,6 +215,7 @@ impl ContactTrain {
             damping_n_s_per_m: tm.coupling.damping_n_s_per_m,
             friction_coefficient: 0.0,
             eccentric_offsets_m: ([0.0; 2], [0.0; 2]),
+            edges: &mc.edges,
         }
     }
 

@@ -1038,7 +1038,7 @@ impl MeshCoupling {
 /// the path, linear in compliance: the slice's stiffness falls from the last
 /// node below r′) and one of the C¹ pair table (4× finer, Hermite).
 #[inline]
-fn edge_ramp_m(start_roll_m: f64, end_roll_m: f64) -> f64 {
+pub(crate) fn edge_ramp_m(start_roll_m: f64, end_roll_m: f64) -> f64 {
     let span = end_roll_m - start_roll_m;
     span / (TOOTH_TABLE_POINTS - 1) as f64 + span / (4 * (TOOTH_TABLE_POINTS - 1)) as f64
 }
