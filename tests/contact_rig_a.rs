@@ -361,8 +361,11 @@ fn contact_and_lumped_agree_with_conjugate_contact_and_with_the_extended_contact
     // 0.3 % and −8 %, the sixth, which the extended contact cancels to an
     // eighth of its conjugate level, the farthest). The corners' tilt is the
     // contact model's only source of motion across the line of action:
-    // acc_x's RMS, 25 % of acc_y's at 40 N·m, comes out 20 % low (the tilt's
-    // share is first order in it), asserted within 25 %.
+    // acc_x's RMS, 25 % of acc_y's at 40 N·m, comes out 20 % low with the
+    // nominal geometry, asserted within 25 %; with the operating geometry
+    // (the corners' overruns at the loaded centre distance, +12.7 µm, as the
+    // contact model's flanks have them) 5.4 % low, within issue 4's 10 %
+    // (session 12; harmonics 1–10 of acc_x within 9 %).
     let mut nominal_ext = Lumped6::from_rig(&rig, "main", &TvmsOptions::default()).unwrap();
     nominal_ext.mesh.set_corner_contact(true);
     let lumped_ext = model_run_at(&nominal_ext, 0.1, 0.5, FS);
@@ -392,6 +395,15 @@ fn contact_and_lumped_agree_with_conjugate_contact_and_with_the_extended_contact
     assert!(
         (r_e / r_f - 1.0).abs() < 0.25,
         "acc_x RMS contact {r_f} vs lumped {r_e} m/s²"
+    );
+    let mut operating_ext =
+        Lumped6::from_rig_with(&rig, "main", &TvmsOptions::default(), MeshGeometryChoice::Operating).unwrap();
+    operating_ext.mesh.set_corner_contact(true);
+    let r_o = rms(&model_run_at(&operating_ext, 0.1, 0.5, FS));
+    eprintln!("acc_x RMS with extended contact, operating geometry: lumped {r_o:.3} m/s²");
+    assert!(
+        (r_o / r_f - 1.0).abs() < 0.10,
+        "acc_x RMS contact {r_f} vs operating lumped6 {r_o} m/s² (extended contact)"
     );
 }
 
