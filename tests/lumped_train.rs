@@ -482,3 +482,21 @@ fn cli_train_writes_the_scene_channels_as_simulate_train_channels_gives_them() {
         }
     }
 }
+
+/// A scene's `<unbalance>` is refused by the train model, naming the gear,
+/// rather than dropped: its shafts are balanced bodies.
+#[test]
+fn the_train_refuses_an_unbalance_by_name() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/spectraquest_gfd.urdf");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let gear = load("spectraquest_gfd.urdf").gears()[0].spec.name.clone();
+    let text = text.replace(
+        "    <drive ",
+        &format!("    <unbalance gear=\"{gear}\" unbalance=\"1 g*mm\"/>\n    <drive "),
+    );
+    let rig = scene::load_str(&text, &path).unwrap();
+    let e = LumpedTrain::from_rig(&rig, &TvmsOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(&format!("gear `{gear}` has an <unbalance>")), "{e}");
+}

@@ -297,6 +297,16 @@ impl LumpedTrain {
         if rig.meshes().is_empty() {
             return Err(invalid(rig, "the scene has no mesh".into()));
         }
+        if let Some(g) = rig.gears().iter().find(|g| g.unbalance.is_some()) {
+            return Err(invalid(
+                rig,
+                format!(
+                    "gear `{}` has an <unbalance>: the train model's shafts are balanced bodies; \
+                     run one mesh with lumped6, lumped8, lumped12, lumped18 or the contact model",
+                    g.spec.name
+                ),
+            ));
+        }
         let reached = walk(rig)?;
         let geared = |link: &str| -> Result<bool, LumpedError> {
             for m in rig.meshes() {
