@@ -15,9 +15,12 @@
 use std::path::Path;
 
 use geartwin::contact::{simulate_contact, ContactModel, ContactOptions, ContactRunOptions};
-use geartwin::lumped::{simulate, Lumped6, MeshCoupling, MeshGeometryChoice, SimOptions, Simulation, StiffnessSource};
+use geartwin::lumped::{simulate, Lumped6, MeshGeometryChoice, SimOptions, Simulation};
 use geartwin::scene::{self, Rig};
-use geartwin::stiffness::{MeshStiffness, TvmsOptions};
+use geartwin::stiffness::TvmsOptions;
+
+#[path = "common/static_te.rs"]
+mod static_te;
 
 /// The broken pinion tooth.
 const TOOTH: u32 = 3;
@@ -47,27 +50,12 @@ fn angles() -> Vec<f64> {
         .collect()
 }
 
-/// The contact model's static TE under rig A's 40 N·m at [`angles`], m.
 fn contact_te(r: &Rig) -> Vec<f64> {
-    let model = ContactModel::from_rig(r, "main", ContactOptions::default()).unwrap();
-    angles()
-        .iter()
-        .map(|&a| model.static_transmission_error_m(a).unwrap())
-        .collect()
+    static_te::contact_te(r, &angles())
 }
 
-/// The lumped mesh element's (tip-corner contact, the default), m.
 fn lumped_te(r: &Rig) -> Vec<f64> {
-    let ms = MeshStiffness::new(&r.mesh("main").unwrap().spec, &TvmsOptions::default()).unwrap();
-    let c = MeshCoupling::new(StiffnessSource::Tvms(Box::new(ms)), 0.07, 1.0, 0.0, None, 188.5);
-    angles()
-        .iter()
-        .map(|&a| c.static_transmission_error_m(a, 40.0).unwrap())
-        .collect()
-}
-
-fn largest_change(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    static_te::lumped_te(r, &angles(), true)
 }
 
 /// The largest change of the static TE a break makes, in both models, within
@@ -91,8 +79,8 @@ fn a_break_edge_gives_the_contact_model_the_lumped_elements_static_te() {
     for (h, extra) in cases {
         let r = rig(Some(h), extra);
         let (dc, dl) = (
-            largest_change(&contact_te(&r), &c0),
-            largest_change(&lumped_te(&r), &l0),
+            static_te::largest_difference(&contact_te(&r), &c0),
+            static_te::largest_difference(&lumped_te(&r), &l0),
         );
         println!(
             "{:.0} µm lost{extra}: static TE changes by {:.4} µm (contact), {:.4} µm (lumped)",

@@ -190,6 +190,13 @@ fn every_feature_of_the_format_reaches_the_rig() {
         .deviations
         .iter()
         .all(|(sel, _)| *sel == TeethSelection::All));
+    // wheel1's tip relief: 8 µm over 0.8 mm of roll, one term beside slope,
+    // crowning and the harmonic.
+    assert!(s1.spec.gear_faults.deviations.iter().any(|(_, d)| *d
+        == geartwin::gear::ProfileDeviation::TipRelief {
+            c_a_m: 8e-6,
+            length_m: 0.8e-3
+        }));
     assert_eq!(s1.spec.gear_faults, rig.gear("wheel1").unwrap().faults);
     let s2 = rig.mesh("stage2").unwrap();
     assert!(close(s2.spec.damping_ratio, 0.05));

@@ -29,6 +29,14 @@ pub enum ProfileDeviation {
     /// A digitised chart: (roll length from s0, deviation) points, m, linear in between,
     /// constant beyond the ends.
     Chart { points_m: Vec<[f64; 2]> },
+    /// Linear tip relief C_a over the roll length L_a that ends at the end of
+    /// the evaluation range s_f (the tooth's tip on its path of contact):
+    /// e = −C_a (s − (s_f − L_a)) / L_a for s > s_f − L_a, 0 below, −C_a at
+    /// the tip (ISO 21771-1:2024 §7.3, a profile modification of the tip;
+    /// Niemann & Winter, Maschinenelemente II §21.2.4). It takes the load off
+    /// the tip's corner: with C_a above the loaded deflection, no extended
+    /// contact beyond the path (`lumped::corner_contact`).
+    TipRelief { c_a_m: f64, length_m: f64 },
 }
 
 /// One harmonic of a profile error series.
@@ -59,6 +67,14 @@ impl ProfileDeviation {
                 .map(|h| h.amplitude_m * (2.0 * std::f64::consts::PI * h.order as f64 * xi + h.phase_rad).cos())
                 .sum(),
             ProfileDeviation::Chart { points_m } => interpolate_chart(points_m, s_m - s0_m),
+            ProfileDeviation::TipRelief { c_a_m, length_m } => {
+                let start = sf_m - length_m;
+                if s_m <= start {
+                    0.0
+                } else {
+                    -c_a_m * (s_m.min(sf_m) - start) / length_m.max(f64::MIN_POSITIVE)
+                }
+            }
         }
     }
 }
@@ -85,6 +101,21 @@ fn interpolate_chart(points: &[[f64; 2]], x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Linear tip relief: zero below s_f − L_a, −C_a at the tip and beyond,
+    /// linear in between (half-way: −C_a/2).
+    #[test]
+    fn tip_relief_is_linear_over_its_length_to_c_a_at_the_tip() {
+        let d = ProfileDeviation::TipRelief {
+            c_a_m: 20e-6,
+            length_m: 2e-3,
+        };
+        let (s0, sf) = (5e-3, 15e-3);
+        assert_eq!(d.at(12.9e-3, s0, sf), 0.0);
+        assert!((d.at(14e-3, s0, sf) + 10e-6).abs() < 1e-18);
+        assert!((d.at(15e-3, s0, sf) + 20e-6).abs() < 1e-18);
+        assert!((d.at(16e-3, s0, sf) + 20e-6).abs() < 1e-18);
+    }
 
     #[test]
     fn slope_deviation_is_linear_from_zero_to_f_h_alpha() {

@@ -259,6 +259,30 @@ fn deviation(el: &Elem) -> Result<Vec<ProfileDeviation>> {
     if let Some(v) = el.opt_quantity("crowning", D::Length)? {
         out.push(ProfileDeviation::Crowning { c_alpha_m: v });
     }
+    match (
+        el.opt_quantity("tip_relief", D::Length)?,
+        el.opt_positive("tip_relief_length", D::Length)?,
+    ) {
+        (Some(c_a_m), Some(length_m)) => {
+            if c_a_m < 0.0 {
+                return Err(el.err(Some("tip_relief"), Problem::Negative { value: c_a_m }));
+            }
+            out.push(ProfileDeviation::TipRelief { c_a_m, length_m });
+        }
+        (None, None) => {}
+        (Some(_), None) => {
+            return Err(el.err(
+                Some("tip_relief"),
+                Problem::Inconsistent("a tip relief needs its tip_relief_length (roll length, > 0)".into()),
+            ))
+        }
+        (None, Some(_)) => {
+            return Err(el.err(
+                Some("tip_relief_length"),
+                Problem::Inconsistent("tip_relief_length without a tip_relief (its depth C_a at the tip)".into()),
+            ))
+        }
+    }
     let mut terms = Vec::new();
     for c in el.children(&["harmonic", "chart"])? {
         if c.has_tag_name("harmonic") {
@@ -296,7 +320,8 @@ fn deviation(el: &Elem) -> Result<Vec<ProfileDeviation>> {
         return Err(el.err(
             None,
             Problem::MissingAttribute {
-                expected: "at least one of slope, form, total, crowning, or a <harmonic>/<chart> child".into(),
+                expected: "at least one of slope, form, total, crowning, tip_relief, or a <harmonic>/<chart> child"
+                    .into(),
             },
         ));
     }
@@ -322,7 +347,15 @@ pub(crate) fn fault(el: &Elem, geo: &GearGeometry, faults: &mut ToothFaults) -> 
             "crack_path" => &["width_fraction"],
             "pit" => &["centre_radius", "length", "width", "depth", "axial_position"],
             "broken" => &["height_lost", "face_start", "face_end"],
-            _ => &["slope", "form", "form_cycles", "total", "crowning"],
+            _ => &[
+                "slope",
+                "form",
+                "form_cycles",
+                "total",
+                "crowning",
+                "tip_relief",
+                "tip_relief_length",
+            ],
         };
         let c = Elem::new(k, el.file, allowed)?;
         let one = match (&sel, tag) {

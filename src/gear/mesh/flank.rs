@@ -159,8 +159,12 @@ impl Flank {
         if self.is_deviated() {
             let mut rolls = vec![self.taper_end, self.active.0, self.active.1];
             for d in &self.deviations {
-                if let ProfileDeviation::Chart { points_m } = d {
-                    rolls.extend(points_m.iter().map(|pt| self.active.0 + pt[0]));
+                match d {
+                    ProfileDeviation::Chart { points_m } => {
+                        rolls.extend(points_m.iter().map(|pt| self.active.0 + pt[0]))
+                    }
+                    ProfileDeviation::TipRelief { length_m, .. } => rolls.push(self.active.1 - length_m),
+                    _ => {}
                 }
             }
             b.extend(

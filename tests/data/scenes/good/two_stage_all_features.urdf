@@ -108,7 +108,7 @@
       <pit centre_radius="50.5 mm" length="0.5 mm" width="2 mm" depth="50 um" axial_position="4 mm"/>
     </fault>
     <fault gear="wheel1" tooth="all">
-      <profile_deviation slope="5 um" crowning="2 um">
+      <profile_deviation slope="5 um" crowning="2 um" tip_relief="8 um" tip_relief_length="0.8 mm">
         <harmonic order="2" amplitude="1 um" phase="30 deg"/>
       </profile_deviation>
     </fault>
