@@ -35,8 +35,13 @@ fn tmp(name: &str) -> PathBuf {
 }
 
 fn run_cli(recording: &Path, out: &Path) -> serde_json::Value {
+    run_cli_on(Path::new("scenes/rig_a.urdf"), recording, out)
+}
+
+fn run_cli_on(scene: &Path, recording: &Path, out: &Path) -> serde_json::Value {
     let o = bin()
-        .args(["diagnose", "scenes/rig_a.urdf"])
+        .arg("diagnose")
+        .arg(scene)
         .arg(recording)
         .arg("--out")
         .arg(out)
@@ -157,6 +162,39 @@ fn pinion_eccentricity_is_found_first_or_tied_with_its_size_within_20_percent() 
     assert!(off.abs() < 20.0, "phase {deg}° against {}°", phase_rad.to_degrees());
     // One metric for fitting and reporting: the kept effect lowers it.
     assert!(r["fit"]["after"].as_f64().unwrap() < r["fit"]["before"].as_f64().unwrap());
+
+    // The finding kept in the twin: its scene element written into rig A's
+    // scene, the same recording holds nothing more (no finding at 0.5), and
+    // the updated nominal fits it as the first diagnosis's final model did
+    // (measured 0.0332 both; within 5 %: the second diagnosis re-calibrates
+    // the delay on the updated model).
+    let element = first["scene_element"].as_str().expect("a run-out has a scene element");
+    let text = std::fs::read_to_string("scenes/rig_a.urdf")
+        .unwrap()
+        .replace("    <drive ", &format!("    {element}\n    <drive "));
+    let dir = tmp("eccentricity_updated_scene");
+    std::fs::create_dir_all(&dir).unwrap();
+    let updated = dir.join("rig_a_updated.urdf");
+    std::fs::write(&updated, text).unwrap();
+    let again = run_cli_on(
+        &updated,
+        Path::new("assets/recordings/eccentricity_pinion.csv.gz"),
+        &tmp("eccentricity_updated"),
+    );
+    for f in again["findings"].as_array().unwrap() {
+        assert!(
+            f["confidence"].as_f64().unwrap() < CONTROL_CONFIDENCE,
+            "finding left: {f}"
+        );
+    }
+    let (after, before_again) = (
+        r["fit"]["after"].as_f64().unwrap(),
+        again["fit"]["before"].as_f64().unwrap(),
+    );
+    assert!(
+        (before_again / after - 1.0).abs() < 0.05,
+        "the updated scene fits at {before_again}, the first diagnosis's final model at {after}"
+    );
 }
 
 /// The model tolerance ρ stands on a measurement: lumped6 and lumped18 of

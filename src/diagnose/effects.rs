@@ -293,6 +293,93 @@ impl Effect {
         }
     }
 
+    /// The effect as the `<geartwin>` scene element that switches it on in a
+    /// scene of the rig (`docs/scene-format.md`), for the gears of `spec`'s
+    /// mesh: what a user adds to the rig's scene to keep the finding in the
+    /// digital twin. None where the scene has no element for it (a support
+    /// or friction edits an existing element; a housing sensor, torsional
+    /// modes and a rotating force have none: the scene's `<unbalance>` is
+    /// the body's mass centre, not the textbook force). Loaded into the
+    /// scene, the element gives the models what [`Effect::apply`] gives them
+    /// (`tests/diagnose_scene_elements.rs`).
+    pub fn scene_element(&self, spec: &ModelSpec) -> Option<String> {
+        let gear = |shaft: Shaft| spec.gear_spec(shaft).ok();
+        let deg = |rad: f64| six(rad.to_degrees().rem_euclid(360.0));
+        let fault = |shaft: Shaft, tooth: String, inner: String| {
+            Some(format!(
+                r#"<fault gear="{}" tooth="{tooth}">{inner}</fault>"#,
+                gear(shaft)?.name
+            ))
+        };
+        match self {
+            Effect::GearEccentricity {
+                shaft,
+                eccentricity_m,
+                phase_rad,
+            } => Some(format!(
+                r#"<eccentricity gear="{}" eccentricity="{} um" phase="{} deg"/>"#,
+                gear(*shaft)?.name,
+                six(eccentricity_m * 1e6),
+                deg(*phase_rad)
+            )),
+            Effect::MassUnbalance {
+                shaft,
+                unbalance_kg_m,
+                phase_rad,
+                form: UnbalanceForm::MassCentre,
+            } => Some(format!(
+                r#"<unbalance gear="{}" unbalance="{} g*mm" phase="{} deg"/>"#,
+                gear(*shaft)?.name,
+                six(unbalance_kg_m * 1e6),
+                deg(*phase_rad)
+            )),
+            Effect::ToothCrack { shaft, tooth, depth_m } => fault(
+                *shaft,
+                tooth.to_string(),
+                format!(
+                    r#"<crack depth="{} mm" angle="{} deg"/>"#,
+                    six(depth_m * 1e3),
+                    six(CRACK_ANGLE_RAD.to_degrees())
+                ),
+            ),
+            Effect::ToothPitting { shaft, tooth, area_m2 } => {
+                let g = gear(*shaft)?;
+                let face = g.face_width_m;
+                fault(
+                    *shaft,
+                    tooth.to_string(),
+                    format!(
+                        r#"<pit centre_radius="{} mm" length="{} mm" width="{} mm" depth="{} mm" axial_position="{} mm"/>"#,
+                        six(g.pitch_radius_m() * 1e3),
+                        six(PIT_LENGTH_M * 1e3),
+                        six((area_m2 / PIT_LENGTH_M).min(face) * 1e3),
+                        six(PIT_DEPTH_M * 1e3),
+                        six(0.5 * face * 1e3)
+                    ),
+                )
+            }
+            Effect::ToothBreakage {
+                shaft,
+                tooth,
+                height_lost_m,
+            } => fault(
+                *shaft,
+                tooth.to_string(),
+                format!(r#"<broken height_lost="{} mm"/>"#, six(height_lost_m * 1e3)),
+            ),
+            Effect::ProfileDeviation { shaft, slope_m, form_m } => fault(
+                *shaft,
+                "all".into(),
+                format!(
+                    r#"<profile_deviation slope="{} um" crowning="{} um"/>"#,
+                    six(slope_m * 1e6),
+                    six(form_m * 1e6)
+                ),
+            ),
+            _ => None,
+        }
+    }
+
     /// Switches the effect on in `spec` (on top of what it already holds).
     pub fn apply(&self, spec: &mut ModelSpec) -> Result<(), DiagnoseError> {
         let unsupported = |what: &str| {
@@ -404,6 +491,21 @@ impl Effect {
             Effect::BearingNonlinearity => return unsupported("the 2-D lumped models take linear bearings"),
         }
         Ok(())
+    }
+}
+
+/// `v` to six significant digits, without trailing zeros (a scene's numbers
+/// for a person: the fits hold three or four).
+fn six(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (5 - v.abs().log10().floor() as i32).max(0) as usize;
+    let t = format!("{v:.decimals$}");
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
     }
 }
 

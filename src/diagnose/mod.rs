@@ -205,6 +205,9 @@ pub struct Finding {
     pub fit_after: f64,
     /// Held-out gain of J.
     pub held_out_gain: f64,
+    /// The scene element that puts it into the rig's scene
+    /// ([`Effect::scene_element`]), where the format has one.
+    pub scene_element: Option<String>,
 }
 
 /// An effect fitted beside a finding whose held-out gain came within the keep
@@ -215,6 +218,8 @@ pub struct Alternative {
     pub effect: Effect,
     /// Its held-out gain of J.
     pub held_out_gain: f64,
+    /// Its scene element ([`Effect::scene_element`]), where the format has one.
+    pub scene_element: Option<String>,
 }
 
 /// One fitted candidate, kept or not: the record that shows how far noise and
@@ -784,7 +789,7 @@ fn search(
             break;
         };
         let Some(effect) = e.effects.last().cloned() else { break };
-        let alternatives = tied_rivals(&effect, kind, gain, &rivals);
+        let alternatives = tied_rivals(&effect, (kind, gain), &rivals, &ev.base);
         findings.push(Finding {
             effect: effect.clone(),
             confidence: gain / (gain + keep_gain(kind)),
@@ -793,6 +798,7 @@ fn search(
             fit_before: objective::fit_metric(rec_sync, &base.sync),
             fit_after: objective::fit_metric(rec_sync, &e.sync),
             held_out_gain: gain,
+            scene_element: effect.scene_element(&ev.base),
         });
         effect.apply(&mut ev.base)?;
         if let Some(d) = e.delay_s {
@@ -873,9 +879,9 @@ fn every_candidate() -> Vec<(CandidateKind, String)> {
 /// ω² growth with speed tell them apart.)
 fn tied_rivals(
     effect: &Effect,
-    kind: CandidateKind,
-    gain: f64,
+    (kind, gain): (CandidateKind, f64),
     rivals: &[(f64, Effect, CandidateKind)],
+    spec: &ModelSpec,
 ) -> Vec<Alternative> {
     let class = |k: CandidateKind| (k.mesh_only(), k.localised());
     let keep = keep_gain(kind);
@@ -887,6 +893,7 @@ fn tied_rivals(
         .map(|(g, r, _)| Alternative {
             effect: r.clone(),
             held_out_gain: *g,
+            scene_element: r.scene_element(spec),
         })
         .collect();
     out.sort_by(|a, b| b.held_out_gain.total_cmp(&a.held_out_gain));

@@ -40,10 +40,12 @@ fn finding_json(f: &Finding) -> Value {
         "fit_before": f.fit_before,
         "fit_after": f.fit_after,
         "held_out_gain": f.held_out_gain,
+        "scene_element": f.scene_element,
         "alternatives": f.alternatives.iter().map(|a| json!({
             "effect": a.effect.name(),
             "parameters": a.effect.parameters(),
             "held_out_gain": a.held_out_gain,
+            "scene_element": a.scene_element,
         })).collect::<Vec<_>>(),
     })
 }
@@ -118,8 +120,12 @@ pub fn finding_sentence(f: &Finding) -> String {
             alternatives.join("; or ")
         )
     };
+    let scene = f
+        .scene_element
+        .as_ref()
+        .map_or(String::new(), |e| format!(" To keep it in the rig's scene: {e}"));
     format!(
-        "The model lacks {}: with {} the order-line chi-square excess falls from {:.3} to {:.3}, and the held-out half improves by {:.0} (confidence {:.2}). Evidence: {}.{tie}",
+        "The model lacks {}: with {} the order-line chi-square excess falls from {:.3} to {:.3}, and the held-out half improves by {:.0} (confidence {:.2}). Evidence: {}.{tie}{scene}",
         f.effect.name(),
         params.join(", "),
         f.fit_before,
