@@ -218,12 +218,12 @@ pub fn simulate_contact(
     let v: Vec<f64> = v.iter().zip(&opts.start_rate_offset).map(|(a, b)| a + b).collect();
     let start = model.state_of_lumped(t0, q, &v);
     let mut world = ContactWorld::new(model, &start, dt)?;
+    let pinion_com = world.mass_centres_m().0;
     if opts.profile {
         world.enable_counters();
     }
 
     let (pin, _) = model.bodies();
-    let pinion_com = super::world::mass_centres_m(model)?.0;
     let (xh, yh) = model.loa_frame;
     let motion_every = if opts.motion_rate_hz > 0.0 {
         ((fs / opts.motion_rate_hz).round() as usize).max(1)

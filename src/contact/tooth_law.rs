@@ -70,20 +70,15 @@ impl BreakEdges {
             gear: &crate::gear::GearGeometry,
             model: &dyn Fn(u32) -> &'m crate::stiffness::ToothModel,
         ) -> Vec<(u32, f64)> {
-            let mut out: Vec<(u32, f64)> = Vec::new();
-            for tooth in 0..gear.teeth {
-                let m = model(tooth);
-                for r in (0..m.slices()).filter_map(|sl| m.broken_above_radius_m(sl)) {
-                    if r <= gear.form_radius_m || r >= gear.tip_radius_m {
-                        continue;
-                    }
-                    let roll = (r * r - gear.base_radius_m.powi(2)).sqrt();
-                    if !out.iter().any(|&(t, s)| t == tooth && (s - roll).abs() < 1e-12) {
-                        out.push((tooth, roll));
-                    }
-                }
-            }
-            out
+            (0..gear.teeth)
+                .flat_map(|tooth| {
+                    model(tooth)
+                        .break_radii_m()
+                        .into_iter()
+                        .filter(|&r| r > gear.form_radius_m && r < gear.tip_radius_m)
+                        .map(move |r| (tooth, (r * r - gear.base_radius_m.powi(2)).sqrt()))
+                })
+                .collect()
         }
         BreakEdges {
             pinion: side(&g.pinion, &|t| ms.pinion_tooth_model(t)),
@@ -196,8 +191,8 @@ impl ToothLaw<'_> {
     fn edge_forces(&self, p: &Pose2, g: &Pose2, tp: u32, tg: u32, out: &mut PairForces) {
         let edges = self.edges.pinion.iter().filter(|e| e.0 == tp).map(|e| (true, e.1));
         let edges = edges.chain(self.edges.gear.iter().filter(|e| e.0 == tg).map(|e| (false, e.1)));
+        let (dev_p, dev_g) = (self.deviation(tp, tg, true), self.deviation(tp, tg, false));
         for (on_pinion, edge_roll) in edges {
-            let (dev_p, dev_g) = (self.deviation(tp, tg, true), self.deviation(tp, tg, false));
             let Some(e) = self
                 .flanks
                 .edge_contact((p, g), (tp, tg), (on_pinion, edge_roll), (&dev_p, &dev_g))

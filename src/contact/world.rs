@@ -101,7 +101,7 @@ pub struct ContactWorld {
 /// LOA frame at body angle ψ; the body frame is the mesh frame at body angle
 /// 0, and the LOA frame's axes are `loa_frame` in it), m. A rotating-force
 /// unbalance is refused: a rigid body has none.
-pub(crate) fn mass_centres_m(model: &ContactModel) -> Result<([f64; 2], [f64; 2]), ContactError> {
+fn mass_centres_m(model: &ContactModel) -> Result<([f64; 2], [f64; 2]), ContactError> {
     use crate::lumped::unbalance::mass_centre_vector;
     use crate::lumped::{UnbalanceForm, UnbalancedBody};
     let unbalance = &model.lumped.unbalance;
@@ -141,9 +141,8 @@ fn com_from_axis(body: &RigidBody, local: [f64; 2]) -> [f64; 2] {
     if local == [0.0, 0.0] {
         return local;
     }
-    let q = body.rotation();
-    let (s, c) = (2.0 * q.z.atan2(q.w)).sin_cos();
-    [c * local[0] - s * local[1], s * local[0] + c * local[1]]
+    let r = body.rotation() * Vector::new(local[0], local[1], 0.0);
+    [r.x, r.y]
 }
 
 impl ContactWorld {
@@ -269,6 +268,12 @@ impl ContactWorld {
     fn to_mesh(&self, v: [f64; 2]) -> [f64; 2] {
         let (s, c) = self.frame_rad.sin_cos();
         [c * v[0] + s * v[1], -s * v[0] + c * v[1]]
+    }
+
+    /// The pinion's and the gear's mass centres in their body frames, m
+    /// ([`mass_centres_m`]; zero without an unbalance).
+    pub(crate) fn mass_centres_m(&self) -> ([f64; 2], [f64; 2]) {
+        self.coms
     }
 
     /// Places both bodies at state `s`.

@@ -343,18 +343,17 @@ impl Effect {
                 ),
             ),
             Effect::ToothPitting { shaft, tooth, area_m2 } => {
-                let g = gear(*shaft)?;
-                let face = g.face_width_m;
+                let pit = pit_of(&gear(*shaft)?, *area_m2);
                 fault(
                     *shaft,
                     tooth.to_string(),
                     format!(
                         r#"<pit centre_radius="{} mm" length="{} mm" width="{} mm" depth="{} mm" axial_position="{} mm"/>"#,
-                        six(g.pitch_radius_m() * 1e3),
-                        six(PIT_LENGTH_M * 1e3),
-                        six((area_m2 / PIT_LENGTH_M).min(face) * 1e3),
-                        six(PIT_DEPTH_M * 1e3),
-                        six(0.5 * face * 1e3)
+                        six(pit.centre_radius_m * 1e3),
+                        six(pit.length_m * 1e3),
+                        six(pit.width_m * 1e3),
+                        six(pit.depth_m * 1e3),
+                        six(pit.axial_position_m * 1e3)
                     ),
                 )
             }
@@ -446,16 +445,7 @@ impl Effect {
                 spec.faults_mut(*shaft, |f| f.cracks.push((*tooth, crack.clone())));
             }
             Effect::ToothPitting { shaft, tooth, area_m2 } => {
-                let g = spec.gear_spec(*shaft)?;
-                let face = g.face_width_m;
-                let width = (area_m2 / PIT_LENGTH_M).min(face);
-                let pit = Pit {
-                    centre_radius_m: g.pitch_radius_m(),
-                    length_m: PIT_LENGTH_M,
-                    width_m: width,
-                    depth_m: PIT_DEPTH_M,
-                    axial_position_m: 0.5 * face,
-                };
+                let pit = pit_of(&spec.gear_spec(*shaft)?, *area_m2);
                 spec.faults_mut(*shaft, |f| f.pits.push((*tooth, pit)));
             }
             Effect::ToothBreakage {
@@ -491,6 +481,20 @@ impl Effect {
             Effect::BearingNonlinearity => return unsupported("the 2-D lumped models take linear bearings"),
         }
         Ok(())
+    }
+}
+
+/// The `tooth_pitting` pit of `area_m2` on gear `g`: `PIT_LENGTH_M` along the
+/// profile at the pitch circle, `PIT_DEPTH_M` deep, across the face's middle
+/// (its width area / length, at most the face).
+fn pit_of(g: &crate::gear::GearSpec, area_m2: f64) -> Pit {
+    let face = g.face_width_m;
+    Pit {
+        centre_radius_m: g.pitch_radius_m(),
+        length_m: PIT_LENGTH_M,
+        width_m: (area_m2 / PIT_LENGTH_M).min(face),
+        depth_m: PIT_DEPTH_M,
+        axial_position_m: 0.5 * face,
     }
 }
 

@@ -189,12 +189,10 @@ impl BreakEdge {
                     PathEnd::Approach => ms.gear_tooth_model(tooth),
                 };
                 let radii: Vec<Option<f64>> = (0..model.slices()).map(|sl| model.broken_above_radius_m(sl)).collect();
-                let mut seen: Vec<f64> = Vec::new();
-                for r in radii.iter().flatten() {
-                    if seen.iter().any(|q| (q - r).abs() < 1e-12) || *r >= gear.tip_radius_m {
+                for r in &model.break_radii_m() {
+                    if *r >= gear.tip_radius_m {
                         continue;
                     }
-                    seen.push(*r);
                     // The involute's end on the path, as a pinion roll.
                     let roll = (r * r - gear.base_radius_m.powi(2)).max(0.0).sqrt();
                     let (end, inset) = match side {

@@ -129,6 +129,18 @@ impl ToothModel {
         self.beams.get(slice).and_then(|b| b.broken_above_radius_m())
     }
 
+    /// The distinct radii (within 1e-12 m) above which some slice is broken
+    /// away, in slice order, m: one break edge each.
+    pub fn break_radii_m(&self) -> Vec<f64> {
+        let mut out: Vec<f64> = Vec::new();
+        for r in (0..self.slices()).filter_map(|sl| self.broken_above_radius_m(sl)) {
+            if !out.iter().any(|q| (q - r).abs() < 1e-12) {
+                out.push(r);
+            }
+        }
+        out
+    }
+
     /// Compliance of slice `slice` for a contact at roll length `roll_m`.
     pub fn compliance(&self, geo: &GearGeometry, slice: usize, roll_m: f64) -> ToothCompliance {
         let beam = &self.beams[slice];
