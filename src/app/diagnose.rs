@@ -107,6 +107,9 @@ pub fn run(args: &DiagnoseArgs) -> Result<String> {
             "  calibration {}: {:.4e} -> {:.4e}",
             c.parameter, c.nominal, c.fitted
         );
+        if let Some(e) = &c.scene_element {
+            let _ = writeln!(out, "    To keep it in the rig's scene: {e}");
+        }
     }
     for p in written {
         let _ = writeln!(out, "wrote {}", p.display());

@@ -27,9 +27,10 @@
 
 use rayon::prelude::*;
 
+use super::effects::{six, Shaft};
 use super::fit::{Evaluated, Evaluator};
 use super::model::ModelSpec;
-use super::objective::delayed_objective;
+use super::objective::{delayed_mesh_objective, delayed_objective};
 use super::sync::{Half, SyncSpectra};
 use super::{Calibrated, DiagnoseError, KEEP_GAIN, KEEP_GAIN_MESH_ONLY};
 
@@ -50,8 +51,12 @@ pub fn fit_delay(rec: &SyncSpectra, model: &SyncSpectra, sample_rate_hz: f64, bo
 /// ends, from 0 (or the end nearest it), then a golden section in the best
 /// grid point's two cells; the better of the two.
 pub fn fit_delay_between(rec: &SyncSpectra, model: &SyncSpectra, range: [f64; 2], step: f64) -> f64 {
+    minimise_delay(|tau| delayed_objective(rec, model, Half::A, tau).0, range, step)
+}
+
+/// The τ in `range` minimising `j`, as [`fit_delay_between`] searches it.
+fn minimise_delay(j: impl Fn(f64) -> f64, range: [f64; 2], step: f64) -> f64 {
     let [lo, hi] = range;
-    let j = |tau: f64| delayed_objective(rec, model, Half::A, tau).0;
     let start = 0f64.clamp(lo, hi);
     let mut best = (start, j(start));
     for i in (lo / step).floor() as i64..=(hi / step).ceil() as i64 {
@@ -108,6 +113,7 @@ pub fn calibrate_delay(
         nominal: 0.0,
         fitted: tau,
         bounds: [-bound, bound],
+        scene_element: None,
     };
     let (run, fit_run) = rayon::join(
         || ev.run_spec(&delayed, Vec::new()),
@@ -153,6 +159,7 @@ pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<ContactCho
             nominal: law(ev0.base.corner_contact()),
             fitted: law(ev_o.base.corner_contact()),
             bounds: [0.0, 1.0],
+            scene_element: None,
         },
     ];
     let nominal_records = vec![nominal.1.clone()];
@@ -169,6 +176,223 @@ pub fn calibrate_contact(ev0: &Evaluator, nominal: Delayed) -> Result<ContactCho
             rejected: (other, other_records),
         }
     })
+}
+
+/// Bounds of the calibrated tip relief's depth C_a at the tip, m: from a
+/// fifth of rig A's loaded deflection (≈ 6.6 µm at 40 N·m) to about four
+/// times it, past which a relief no longer changes what the loaded teeth do.
+pub const TIP_RELIEF_BOUNDS_M: [f64; 2] = [1e-6, 25e-6];
+/// Bounds of the calibrated relief's roll length, as fractions of the long
+/// relief ([`ModelSpec::long_tip_relief_m`]): from under a short relief (half
+/// of it) to the long one.
+pub const TIP_RELIEF_LENGTH_BOUNDS: [f64; 2] = [0.25, 1.0];
+
+/// Pinion revolutions each point of the tip relief search runs (after the
+/// model's settling): 3, 69 mesh periods, on which a run with every
+/// tooth alike repeats its mesh harmonics; the judge of the best point is
+/// its run over the fit half.
+pub const RELIEF_SEARCH_REVOLUTIONS: usize = 3;
+/// The tip relief search's grid: C_a × L_a points, evenly over their bounds
+/// (1.26 µm × 0.32 mm on rig A: J's basins are about 1 µm × 0.3 mm wide).
+pub const RELIEF_GRID: [usize; 2] = [20, 11];
+
+/// A tip relief fitted to the recording ([`tip_relief`]): the model with it
+/// (its own acquisition delay), that model's run, and the records.
+#[derive(Clone)]
+pub struct Relief {
+    /// The model with the relief, under the tip-corner law.
+    pub spec: ModelSpec,
+    /// Its run over the whole recording.
+    pub run: Evaluated,
+    /// `tip_relief_m` (with the scene elements) and `tip_relief_length_m`.
+    pub records: Vec<Calibrated>,
+}
+
+/// The tip relief of the model's teeth, when its scene gives none.
+/// Unmodified teeth touch at their tip corners ahead of the path of contact
+/// (the tip-corner law), teeth relieved deeper than their deflection do not,
+/// and most spur gears carry some relief (ISO 21771-1 §7.3): so a recording
+/// can sit between [`calibrate_contact`]'s two laws, where neither fits its
+/// mesh harmonics and the misfit is left to effects that reshape them (a
+/// rig A recording with a 5 µm long relief, diagnosed without it, had a
+/// pinion profile deviation at confidence 0.99 and a gear support at 0.88).
+/// A relief moves the same mesh harmonics as a support stiffness, a housing
+/// or friction, so, like the mesh stiffness and damping, it is fitted beside
+/// the first round's candidates and taken, as calibration, only when it
+/// explains the held-out half better than every one of them
+/// ([`super::diagnose`]; a relief under a larger effect is not fitted after
+/// the effect is kept):
+/// fitted ahead of them it took 60 % of a 6e7 N/m pinion support's misfit
+/// (0.601 → 0.241) and left the support unfound.
+///
+/// The relief is linear, the same on both gears (a recording does not tell
+/// the pinion's from the gear's in the mesh harmonics alone), fitted in its
+/// depth C_a and its length L_a on `ev.base` (its effects kept) under the
+/// tip-corner law: a grid ([`RELIEF_GRID`], in parallel) over the bounds,
+/// then four rounds of a pattern search about the best (± half a grid step,
+/// halved each round), each point a short run ([`RELIEF_SEARCH_REVOLUTIONS`])
+/// scored on half A's mesh harmonics at its own acquisition delay. J is
+/// rugged in both parameters once C_a exceeds the deflection, where the teeth
+/// part before the path's end: the mesh harmonic k of such a lift-off turns
+/// by 2πk Δs/p_b as it moves by Δs along the path, and the two gears' reliefs
+/// interfere (J_A of a 7 µm relief over 3.0 mm doubles 1 µm or 0.3 mm away;
+/// the low harmonics alone leave a valley of near-equal J through the plane),
+/// so the grid is dense rather than the search clever. Then the best point's
+/// delay is calibrated on its run over the whole recording, which must lower
+/// `base`'s J_A and its J_B by [`KEEP_GAIN_MESH_ONLY`].
+///
+/// None when the scene (or an earlier round) gives a relief, when that run
+/// does not pass, and when `base`'s held-out excess on the mesh harmonics
+/// alone (J_B − n_B over them, [`super::objective::mesh_objective`]) is under
+/// that bar: a relief, the same on every tooth, moves the mesh harmonics and
+/// not the sidebands, so it could not pass it, and an effect's sidebands do
+/// not start it.
+///
+/// `fitted`: the relief already fitted on this `ev.base` ([`fit_tip_relief`];
+/// the diagnosis fits it once before the rounds, and both contact laws'
+/// searches start from the same tip-corner model with it).
+pub fn tip_relief(
+    ev: &Evaluator,
+    base: &Evaluated,
+    fitted: Option<&Relief>,
+    progress: super::Progress,
+) -> Result<Option<Relief>, DiagnoseError> {
+    if !relief_wanted(ev, base) {
+        return Ok(None);
+    }
+    let relief = match fitted {
+        Some(r) => r.clone(),
+        None => fit_tip_relief(ev, base, progress)?,
+    };
+    let run = &relief.run;
+    Ok((run.j[1] < base.j[1] && base.j[2] - run.j[2] > KEEP_GAIN_MESH_ONLY).then_some(relief))
+}
+
+/// Whether [`tip_relief`] would search on `ev.base` whose run is `base`:
+/// no relief in the model, and the held-out mesh harmonics misfit by more
+/// than [`KEEP_GAIN_MESH_ONLY`].
+pub fn relief_wanted(ev: &Evaluator, base: &Evaluated) -> bool {
+    let (j_mesh, n_mesh) = super::objective::mesh_objective(ev.rec, &base.sync, Half::B);
+    !ev.base.has_tip_relief() && j_mesh - (n_mesh as f64) >= KEEP_GAIN_MESH_ONLY
+}
+
+/// The search of [`tip_relief`] on `ev.base` (whose run is `base`), unjudged:
+/// the best relief, under the tip-corner law, with its acquisition delay
+/// calibrated on its run over the whole recording.
+pub fn fit_tip_relief(ev: &Evaluator, base: &Evaluated, progress: super::Progress) -> Result<Relief, DiagnoseError> {
+    let (j_mesh, n_mesh) = super::objective::mesh_objective(ev.rec, &base.sync, Half::B);
+    progress(&format!(
+        "fitting a tip relief: the mesh harmonics misfit by {:.0} over {n_mesh} lines ({} short runs)",
+        j_mesh - n_mesh as f64,
+        RELIEF_GRID[0] * RELIEF_GRID[1]
+    ));
+    let mut corner = ev.base.clone();
+    corner.set_corner_contact(true);
+    let long_m = corner.long_tip_relief_m()?;
+    let [c_lo, c_hi] = TIP_RELIEF_BOUNDS_M;
+    let [l_lo, l_hi] = TIP_RELIEF_LENGTH_BOUNDS.map(|f| f * long_m);
+    let clamp = |(c, l): (f64, f64)| (c.clamp(c_lo, c_hi), l.clamp(l_lo, l_hi));
+    let spec_at = |c: f64, l: f64| {
+        let mut s = corner.clone();
+        s.set_tip_relief(c, l);
+        s.delay_s = 0.0;
+        s
+    };
+    // A relief turns the mesh harmonics' phases as a delay does (a short one
+    // by up to 0.4 ms against the tip-corner law's delay on rig A): each
+    // point is scored at its own best delay (fitted on its lines, no run).
+    // The relief, the same on every tooth, repeats every revolution: each
+    // point runs [`RELIEF_SEARCH_REVOLUTIONS`] pinion revolutions and is
+    // scored on the mesh harmonics of half A alone.
+    let bound = delay_bound_s(ev);
+    let revs = RELIEF_SEARCH_REVOLUTIONS.min(ev.clock.half_revolutions()[0]);
+    let samples = ev.clock.prefix_samples(revs).min(ev.samples);
+    let step = 0.05 / ev.sample_rate_hz;
+    let score = |points: &[(f64, f64)]| -> Result<Vec<(f64, f64, f64)>, DiagnoseError> {
+        points
+            .par_iter()
+            .map(|&(c, l)| {
+                let sim = spec_at(c, l).simulate(samples, ev.sample_rate_hz)?;
+                let names: Vec<String> = sim.channels.iter().map(|(n, _)| n.clone()).collect();
+                let lines = sim
+                    .channels
+                    .iter()
+                    .map(|(_, x)| ev.clock.pinion_prefix_lines(x, revs))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let j = |tau: f64| delayed_mesh_objective(ev.rec, &names, &lines, Half::A, tau).0;
+                let tau = minimise_delay(j, [-bound, bound], step);
+                Ok((c, l, j(tau)))
+            })
+            .collect()
+    };
+    let mut grid = Vec::new();
+    for i in 0..RELIEF_GRID[0] {
+        let c = c_lo + (c_hi - c_lo) * i as f64 / (RELIEF_GRID[0] - 1) as f64;
+        for k in 0..RELIEF_GRID[1] {
+            grid.push((c, l_lo + (l_hi - l_lo) * k as f64 / (RELIEF_GRID[1] - 1) as f64));
+        }
+    }
+    let mut best = score(&grid)?
+        .into_iter()
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .ok_or_else(|| DiagnoseError::Model("tip relief grid is empty".into()))?;
+    let (mut dc, mut dl) = (
+        0.5 * (c_hi - c_lo) / (RELIEF_GRID[0] - 1) as f64,
+        0.5 * (l_hi - l_lo) / (RELIEF_GRID[1] - 1) as f64,
+    );
+    for _ in 0..4 {
+        let (c, l) = (best.0, best.1);
+        let around: Vec<(f64, f64)> = [(c + dc, l), (c - dc, l), (c, l + dl), (c, l - dl)]
+            .into_iter()
+            .map(clamp)
+            .filter(|&(c2, l2)| (c2 - c).abs() > 1e-12 || (l2 - l).abs() > 1e-12)
+            .collect();
+        for p in score(&around)? {
+            if p.2 < best.2 {
+                best = p;
+            }
+        }
+        dc *= 0.5;
+        dl *= 0.5;
+    }
+    let ev_r = Evaluator {
+        base: spec_at(best.0, best.1),
+        ..*ev
+    };
+    let uncalibrated = ev_r.run_spec(&ev_r.base, Vec::new())?;
+    let (spec, _, run, _) = calibrate_delay(&ev_r, &uncalibrated)?;
+    let records = vec![
+        Calibrated {
+            parameter: "tip_relief_m".into(),
+            nominal: 0.0,
+            fitted: best.0,
+            bounds: TIP_RELIEF_BOUNDS_M,
+            scene_element: Some(relief_elements(&spec, best.0, best.1)?),
+        },
+        Calibrated {
+            parameter: "tip_relief_length_m".into(),
+            nominal: 0.0,
+            fitted: best.1,
+            bounds: [l_lo, l_hi],
+            scene_element: None,
+        },
+    ];
+    Ok(Relief { spec, run, records })
+}
+
+/// The scene's `<fault>` elements of a relief of `c_a_m` over `length_m` on
+/// every tooth of both gears of `spec`'s mesh.
+fn relief_elements(spec: &ModelSpec, c_a_m: f64, length_m: f64) -> Result<String, DiagnoseError> {
+    let mut out = Vec::new();
+    for shaft in [Shaft::Pinion, Shaft::Gear] {
+        out.push(format!(
+            r#"<fault gear="{}" tooth="all"><profile_deviation tip_relief="{} um" tip_relief_length="{} mm"/></fault>"#,
+            spec.gear_spec(shaft)?.name,
+            six(c_a_m * 1e6),
+            six(length_m * 1e3)
+        ));
+    }
+    Ok(out.join(" "))
 }
 
 /// The contact law chosen by [`calibrate_contact`] and the other one, each
@@ -268,12 +492,14 @@ pub fn stiffness_and_damping(
                 nominal: 1.0,
                 fitted: s,
                 bounds: SCALE_BOUNDS,
+                scene_element: None,
             },
             Calibrated {
                 parameter: "mesh_damping_ratio".into(),
                 nominal: zeta0,
                 fitted: z,
                 bounds: [DAMPING_BOUNDS[0] * zeta0, DAMPING_BOUNDS[1] * zeta0],
+                scene_element: None,
             },
         ],
         e,

@@ -500,7 +500,7 @@ fn pit_of(g: &crate::gear::GearSpec, area_m2: f64) -> Pit {
 
 /// `v` to six significant digits, without trailing zeros (a scene's numbers
 /// for a person: the fits hold three or four).
-fn six(v: f64) -> String {
+pub(crate) fn six(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }

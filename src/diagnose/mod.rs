@@ -249,6 +249,9 @@ pub struct Calibrated {
     pub fitted: f64,
     /// Bounds searched.
     pub bounds: [f64; 2],
+    /// The `<geartwin>` elements that put the calibrated value into the rig's
+    /// scene, where the format has them (a tip relief's two `<fault>`s).
+    pub scene_element: Option<String>,
 }
 
 /// The result of a diagnosis.
@@ -506,7 +509,24 @@ pub fn diagnose(
         progress("calibrating the contact law (tip-corner or conjugate)");
         let choice = calibrate::calibrate_contact(&ev0, extended)?;
         lap("delay");
+
         let undecided = choice.undecided(rec_sync);
+        // A tip relief is fitted under the tip-corner law whichever law the
+        // search starts from: once, here, for the rounds' first judgement.
+        let (chosen_spec, chosen_run) = (&choice.chosen.0 .0, &choice.chosen.0 .2);
+        let ev_chosen = Evaluator {
+            base: chosen_spec.clone(),
+            ..ev0
+        };
+        let first_relief = if calibrate::relief_wanted(&ev_chosen, chosen_run) {
+            Some(calibrate::fit_tip_relief(&ev_chosen, chosen_run, progress)?)
+        } else {
+            None
+        };
+        lap("relief");
+        let first_relief = first_relief.as_ref();
+        let run_search =
+            |from: SearchStart, records, progress| search(&ev0, rec, from, records, first_relief, opts, progress);
         let calibrate::ContactChoice {
             chosen: ((spec, _, run, fit_run), records),
             rejected: ((o_spec, _, o_run, o_fit_run), o_records),
@@ -527,17 +547,8 @@ pub fn diagnose(
             };
             let other_progress = |m: &str| progress(&format!("[{law} contact] {m}"));
             let (first, second) = rayon::join(
-                || search(&ev0, rec, start(spec, run, fit_run), records, opts, progress),
-                || {
-                    search(
-                        &ev0,
-                        rec,
-                        start(o_spec, o_run, o_fit_run),
-                        o_records,
-                        opts,
-                        &other_progress,
-                    )
-                },
+                || run_search(start(spec, run, fit_run), records, progress),
+                || run_search(start(o_spec, o_run, o_fit_run), o_records, &other_progress),
             );
             let (first, second) = (first?, second?);
             let (j_first, j_second) = (first.base.j, second.base.j);
@@ -555,7 +566,7 @@ pub fn diagnose(
             });
             taken
         } else {
-            search(&ev0, rec, start(spec, run, fit_run), records, opts, progress)?
+            run_search(start(spec, run, fit_run), records, progress)?
         }
     } else {
         lap("delay");
@@ -564,7 +575,7 @@ pub fn diagnose(
             run: uncalibrated.clone(),
             fit_run: None,
         };
-        search(&ev0, rec, start, Vec::new(), opts, progress)?
+        search(&ev0, rec, start, Vec::new(), None, opts, progress)?
     };
     let Search {
         spec: final_spec,
@@ -643,6 +654,7 @@ fn search(
     rec: &Recording,
     start: SearchStart,
     mut calibration: Vec<Calibrated>,
+    first_relief: Option<&calibrate::Relief>,
     opts: &DiagnoseOptions,
     progress: Progress,
 ) -> Result<Search, DiagnoseError> {
@@ -665,6 +677,11 @@ fn search(
     let mut kept: Vec<Effect> = Vec::new();
     let mut tried: Vec<CandidateScore> = Vec::new();
     let mut stiffness_open = opts.calibrate;
+    // A tip relief is judged in the first round only, against the model it
+    // was fitted on before the rounds (no effect kept, no stiffness or
+    // damping taken): a later search would cost a diagnosis that kept a
+    // mesh-reshaping effect another 15–20 s (rig A, 4 s).
+    let mut relief_open = opts.calibrate;
     // Whether every round so far located nothing; and then the candidates
     // that lowered J on the held-out half in the first round, the only ones
     // a later such round refits (the effects add nearly independently: the
@@ -672,8 +689,9 @@ fn search(
     // is kept; a candidate of no gain in the first round has none to show).
     let mut blind = true;
     let mut promising: Option<Vec<CandidateKind>> = None;
-    // One round more than effects: the one where stiffness and damping are taken.
-    for round in 0..=MAX_EFFECTS {
+    // Two rounds more than effects: the ones where stiffness and damping, and
+    // a tip relief, are taken.
+    for round in 0..MAX_EFFECTS + 2 {
         if findings.len() == MAX_EFFECTS {
             break;
         }
@@ -724,8 +742,14 @@ fn search(
                     })
                     .collect()
             },
-            || stiffness_open.then(|| calibrate::stiffness_and_damping(&ev, &base)),
+            || {
+                rayon::join(
+                    || stiffness_open.then(|| calibrate::stiffness_and_damping(&ev, &base)),
+                    || relief_open.then(|| calibrate::tip_relief(&ev, &base, first_relief, progress)),
+                )
+            },
         );
+        let (recalibrated, relieved) = recalibrated;
         profile::step("rounds", clock.elapsed().as_secs_f64());
         clock = std::time::Instant::now();
         let mut best: Option<(f64, String, Evaluated, CandidateKind, Evaluated)> = None;
@@ -760,6 +784,32 @@ fn search(
         if first_blind {
             promising = Some(gained);
         }
+        if let Some(relief) = relieved.transpose()?.flatten() {
+            let gain = base.j[2] - relief.run.j[2];
+            tried.push(CandidateScore {
+                round: round + 1,
+                effect: None,
+                kind: "calibration: tip_relief_m, tip_relief_length_m",
+                fit_gain: base.j[1] - relief.run.j[1],
+                held_out_gain: gain,
+            });
+            if best.as_ref().is_none_or(|b| gain >= b.0) {
+                // A relief explains the mesh harmonics better than any
+                // effect: the teeth were not as the scene has them. Taken
+                // once, with its delay and the tip-corner law it is fitted
+                // under, before the effects are judged again.
+                relief_open = false;
+                take_relief(&mut calibration, &relief, ev0.base.corner_contact());
+                if kept.is_empty() {
+                    before_spec = relief.spec.clone();
+                    before_run = relief.run.clone();
+                }
+                ev.base = relief.spec;
+                base = relief.run;
+                continue;
+            }
+        }
+        relief_open = false;
         if let Some(r) = recalibrated {
             let (spec, cal, run) = r?;
             let gain = base.j[2] - run.j[2];
@@ -833,6 +883,27 @@ fn search(
         calibration,
         mismatches,
     })
+}
+
+/// `calibration` with a taken tip relief: its records, the acquisition delay
+/// it was calibrated with, and the tip-corner law it is fitted under (the
+/// law's record dropped where the scene's law, `scene_corner`, is
+/// tip-corner, set to 0 → 1 where it is conjugate).
+fn take_relief(calibration: &mut Vec<Calibrated>, relief: &calibrate::Relief, scene_corner: bool) {
+    if let Some(c) = calibration.iter_mut().find(|c| c.parameter == "acquisition_delay_s") {
+        c.fitted = relief.spec.delay_s;
+    }
+    calibration.retain(|c| c.parameter != "tip_corner_contact");
+    if !scene_corner {
+        calibration.push(Calibrated {
+            parameter: "tip_corner_contact".into(),
+            nominal: 0.0,
+            fitted: 1.0,
+            bounds: [0.0, 1.0],
+            scene_element: None,
+        });
+    }
+    calibration.extend(relief.records.iter().cloned());
 }
 
 /// Every fittable candidate (for [`DiagnoseOptions::all_candidates`]).

@@ -13,7 +13,7 @@
 
 use super::effects::Shaft;
 use super::DiagnoseError;
-use crate::gear::{GearSpec, MeshSpec, ToothFaults};
+use crate::gear::{GearSpec, MeshGeometry, MeshSpec, ProfileDeviation, TeethSelection, ToothFaults};
 use crate::lumped::{
     housing_channel_prefix, lumped12_from_rig, simulate, AccelerationSampling, HousingSensor, Lumped18, Lumped6,
     Lumped8, LumpedModel, MassUnbalance, SimOptions, SpeedSchedule,
@@ -176,6 +176,44 @@ impl ModelSpec {
     pub fn corner_contact(&self) -> bool {
         self.mesh_index()
             .map_or(true, |i| self.rig.meshes[i].tip_corner_contact)
+    }
+
+    /// Gives every tooth of both gears of the diagnosed mesh the same linear
+    /// tip relief, C_a = `c_a_m` over the roll length `length_m`
+    /// ([`ProfileDeviation::TipRelief`]), replacing a relief of every tooth
+    /// set before (calibration, [`super::calibrate::tip_relief`]).
+    pub fn set_tip_relief(&mut self, c_a_m: f64, length_m: f64) {
+        for shaft in [Shaft::Pinion, Shaft::Gear] {
+            self.faults_mut(shaft, |f| {
+                f.deviations
+                    .retain(|(t, d)| !(*t == TeethSelection::All && matches!(d, ProfileDeviation::TipRelief { .. })));
+                f.deviations
+                    .push((TeethSelection::All, ProfileDeviation::TipRelief { c_a_m, length_m }));
+            });
+        }
+    }
+
+    /// Whether a tooth of the diagnosed mesh carries a tip relief (the scene's
+    /// or the calibration's).
+    pub fn has_tip_relief(&self) -> bool {
+        self.mesh_spec().is_ok_and(|m| {
+            [&m.pinion_faults, &m.gear_faults].iter().any(|f| {
+                f.deviations
+                    .iter()
+                    .any(|(_, d)| matches!(d, ProfileDeviation::TipRelief { .. }))
+            })
+        })
+    }
+
+    /// The roll length of a long tip relief, m: from the highest point of
+    /// single tooth contact to the tip, (ε_α − 1) p_b (Niemann & Winter,
+    /// Maschinenelemente II §21.2.4: a long relief for gears that run near
+    /// their design load; a short one is half of it).
+    pub fn long_tip_relief_m(&self) -> Result<f64, DiagnoseError> {
+        let m = self.mesh_spec()?;
+        let g = MeshGeometry::new(&m.pinion, &m.gear, m.centre_distance_m)
+            .map_err(|e| DiagnoseError::Model(format!("mesh `{}`: {e}", self.mesh)))?;
+        Ok((g.contact_ratio() - 1.0) * g.pinion.base_pitch_m)
     }
 
     /// The mesh damping ratio.

@@ -103,6 +103,56 @@ pub fn delayed_objective(rec: &SyncSpectra, model: &SyncSpectra, half: Half, del
     (j, n)
 }
 
+/// J of `model` against `rec` on `half` over the mesh harmonics alone (the
+/// pinion's orders that are multiples of its teeth), and their number: what
+/// a change of every tooth alike (a contact law, a tip relief) can move.
+pub fn mesh_objective(rec: &SyncSpectra, model: &SyncSpectra, half: Half) -> (f64, usize) {
+    let (mut j, mut n) = (0.0, 0usize);
+    let z = rec.teeth[0] as usize;
+    for (ci, mi) in channel_pairs(rec, model) {
+        let r = rec.set(ci, Shaft::Pinion, half);
+        let m = model.set(mi, Shaft::Pinion, half);
+        let w = weights(r);
+        for (k, (wk, (a, b))) in w.iter().zip(r.coef.iter().zip(&m.coef)).enumerate() {
+            if k > 0 && k % z == 0 {
+                j += wk * (a - b).norm_sqr();
+                n += 1;
+            }
+        }
+    }
+    (j, n)
+}
+
+/// J of a model's pinion lines `model` (one [`OrderSet`] per channel of
+/// `channels`, e.g. [`super::sync::ShaftClock::pinion_prefix_lines`]) against
+/// `rec`'s pinion set on `half`, over the mesh harmonics alone, each turned by
+/// the delay `delay_s`, and the number of lines.
+pub fn delayed_mesh_objective(
+    rec: &SyncSpectra,
+    channels: &[String],
+    model: &[OrderSet],
+    half: Half,
+    delay_s: f64,
+) -> (f64, usize) {
+    let (mut j, mut n) = (0.0, 0usize);
+    let z = rec.teeth[0] as usize;
+    let step = -std::f64::consts::TAU * rec.shaft_hz[0] * delay_s;
+    for (ci, name) in rec.channels.iter().enumerate() {
+        let Some(mi) = channels.iter().position(|c| c == name) else {
+            continue;
+        };
+        let r = rec.set(ci, Shaft::Pinion, half);
+        let w = weights(r);
+        for (k, (wk, (a, b))) in w.iter().zip(r.coef.iter().zip(&model[mi].coef)).enumerate() {
+            if k > 0 && k % z == 0 {
+                j += wk * (a - b * Complex64::from_polar(1.0, step * k as f64)).norm_sqr();
+                n += 1;
+            }
+        }
+    }
+    (j, n)
+}
+
 /// The per-bin chi-square contributions z_k of `model` against `rec` on `half`,
 /// for one channel pair and shaft.
 pub fn contributions(r: &OrderSet, m: &OrderSet) -> Vec<f64> {

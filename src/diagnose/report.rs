@@ -58,6 +58,7 @@ pub fn report_json(d: &Diagnosis) -> Value {
         "findings": d.findings.iter().map(finding_json).collect::<Vec<_>>(),
         "calibration": d.calibration.iter().map(|c| json!({
             "parameter": c.parameter, "nominal": c.nominal, "fitted": c.fitted, "bounds": c.bounds,
+            "scene_element": c.scene_element,
         })).collect::<Vec<_>>(),
         "fit": {"metric": METRIC, "before": d.fit[0], "after": d.fit[1], "before_calibration": d.fit_uncalibrated},
         "candidates": d.candidates.iter().map(|c| json!({
@@ -284,8 +285,16 @@ fn html(d: &Diagnosis, plots: &[String]) -> String {
     for c in &d.calibration {
         let _ = writeln!(
             s,
-            "<p>{}: nominal {:.4}, fitted {:.4} (bounds {:.3}–{:.3}).</p>",
-            c.parameter, c.nominal, c.fitted, c.bounds[0], c.bounds[1]
+            "<p>{}: nominal {:.4e}, fitted {:.4e} (bounds {:.3e}–{:.3e}).{}</p>",
+            c.parameter,
+            c.nominal,
+            c.fitted,
+            c.bounds[0],
+            c.bounds[1],
+            c.scene_element.as_ref().map_or(String::new(), |e| format!(
+                " To keep it in the rig's scene: <code>{}</code>",
+                escape(e)
+            ))
         );
     }
     let _ = writeln!(s, "<h2>Located mismatches of the nominal model</h2><ul>");

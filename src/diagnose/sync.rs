@@ -192,6 +192,26 @@ impl ShaftClock {
         Ok((c, n))
     }
 
+    /// Samples a run needs to cover the first `revs` pinion revolutions (and
+    /// the end margin of [`ShaftClock::fit_half`]).
+    pub fn prefix_samples(&self, revs: usize) -> usize {
+        let last = self.pinion_pulses_s[revs.min(self.pinion_pulses_s.len() - 1)];
+        (last * self.sample_rate_hz).ceil() as usize + (FIT_END_MARGIN_S * self.sample_rate_hz).ceil() as usize
+    }
+
+    /// The pinion's order lines of `x` (a run of at least
+    /// [`ShaftClock::prefix_samples`]`(revs)` samples) averaged over its first
+    /// `revs` revolutions, without the other shaft's deflation: what a run
+    /// whose every tooth is alike holds on its mesh harmonics, which repeat
+    /// every revolution (the model's gear puts nothing on them). Used by the
+    /// tip relief search ([`super::calibrate::tip_relief`]), a few
+    /// revolutions a point instead of half the recording.
+    pub fn pinion_prefix_lines(&self, x: &[f64], revs: usize) -> Result<OrderSet, DiagnoseError> {
+        let pulses = &self.pinion_pulses_s[..=revs.min(self.pinion_pulses_s.len() - 1)];
+        let [whole, _, _] = self.sets_on(x, pulses, PINION_SAMPLES_PER_REV, self.shaft_hz()[0], Some(revs))?;
+        Ok(whole)
+    }
+
     /// Mean shaft rates (pinion, gear), Hz.
     pub fn shaft_hz(&self) -> [f64; 2] {
         let p = &self.pinion_pulses_s;
@@ -207,13 +227,26 @@ impl ShaftClock {
 
     /// The order sets (all, A, B) of `x` on one shaft (0 pinion, 1 gear).
     fn shaft_sets(&self, x: &[f64], shaft: usize) -> Result<[OrderSet; 3], DiagnoseError> {
-        let hz = self.shaft_hz();
         let (pulses, spr) = if shaft == 0 {
             (&self.pinion_pulses_s, PINION_SAMPLES_PER_REV)
         } else {
             (&self.gear_pulses_s, self.gear_samples_per_rev())
         };
-        let top = ((self.band_hz / hz[shaft]).floor() as usize).min(spr / 2 - 1);
+        self.sets_on(x, pulses, spr, self.shaft_hz()[shaft], self.limit.map(|l| l[shaft]))
+    }
+
+    /// The order sets (all, A, B) of `x` resampled on a shaft's `pulses` at
+    /// `spr` samples a revolution, over its first `revs` revolutions (None:
+    /// all whole ones), up to the band's order on a shaft of `shaft_hz`.
+    fn sets_on(
+        &self,
+        x: &[f64],
+        pulses: &[f64],
+        spr: usize,
+        shaft_hz: f64,
+        revs: Option<usize>,
+    ) -> Result<[OrderSet; 3], DiagnoseError> {
+        let top = ((self.band_hz / shaft_hz).floor() as usize).min(spr / 2 - 1);
         let ang = angular_resample(
             x,
             self.sample_rate_hz,
@@ -223,8 +256,8 @@ impl ShaftClock {
             AngleInterpolation::MonotoneCubic,
         )?;
         let mut a = ang.samples;
-        if let Some(l) = self.limit {
-            a.truncate(l[shaft] * spr);
+        if let Some(r) = revs {
+            a.truncate(r * spr);
         }
         Ok(order_sets(&a, spr, top))
     }
