@@ -272,18 +272,22 @@ pub fn tip_relief(
 /// no relief in the model, and the held-out mesh harmonics misfit by more
 /// than [`KEEP_GAIN_MESH_ONLY`].
 pub fn relief_wanted(ev: &Evaluator, base: &Evaluated) -> bool {
-    let (j_mesh, n_mesh) = super::objective::mesh_objective(ev.rec, &base.sync, Half::B);
-    !ev.base.has_tip_relief() && j_mesh - (n_mesh as f64) >= KEEP_GAIN_MESH_ONLY
+    !ev.base.has_tip_relief() && mesh_excess(ev, base).0 >= KEEP_GAIN_MESH_ONLY
+}
+
+/// `base`'s held-out excess on the mesh harmonics (J_B − n_B over them) and n_B.
+fn mesh_excess(ev: &Evaluator, base: &Evaluated) -> (f64, usize) {
+    let (j, n) = super::objective::mesh_objective(ev.rec, &base.sync, Half::B);
+    (j - n as f64, n)
 }
 
 /// The search of [`tip_relief`] on `ev.base` (whose run is `base`), unjudged:
 /// the best relief, under the tip-corner law, with its acquisition delay
 /// calibrated on its run over the whole recording.
 pub fn fit_tip_relief(ev: &Evaluator, base: &Evaluated, progress: super::Progress) -> Result<Relief, DiagnoseError> {
-    let (j_mesh, n_mesh) = super::objective::mesh_objective(ev.rec, &base.sync, Half::B);
+    let (excess, n_mesh) = mesh_excess(ev, base);
     progress(&format!(
-        "fitting a tip relief: the mesh harmonics misfit by {:.0} over {n_mesh} lines ({} short runs)",
-        j_mesh - n_mesh as f64,
+        "fitting a tip relief: the mesh harmonics misfit by {excess:.0} over {n_mesh} lines ({} short runs)",
         RELIEF_GRID[0] * RELIEF_GRID[1]
     ));
     let mut corner = ev.base.clone();

@@ -107,20 +107,10 @@ pub fn delayed_objective(rec: &SyncSpectra, model: &SyncSpectra, half: Half, del
 /// pinion's orders that are multiples of its teeth), and their number: what
 /// a change of every tooth alike (a contact law, a tip relief) can move.
 pub fn mesh_objective(rec: &SyncSpectra, model: &SyncSpectra, half: Half) -> (f64, usize) {
-    let (mut j, mut n) = (0.0, 0usize);
-    let z = rec.teeth[0] as usize;
-    for (ci, mi) in channel_pairs(rec, model) {
-        let r = rec.set(ci, Shaft::Pinion, half);
-        let m = model.set(mi, Shaft::Pinion, half);
-        let w = weights(r);
-        for (k, (wk, (a, b))) in w.iter().zip(r.coef.iter().zip(&m.coef)).enumerate() {
-            if k > 0 && k % z == 0 {
-                j += wk * (a - b).norm_sqr();
-                n += 1;
-            }
-        }
-    }
-    (j, n)
+    mesh_lines_objective(rec, half, 0.0, |name| {
+        let mi = model.channels.iter().position(|m| m == name)?;
+        Some(model.set(mi, Shaft::Pinion, half))
+    })
 }
 
 /// J of a model's pinion lines `model` (one [`OrderSet`] per channel of
@@ -134,16 +124,28 @@ pub fn delayed_mesh_objective(
     half: Half,
     delay_s: f64,
 ) -> (f64, usize) {
+    mesh_lines_objective(rec, half, delay_s, |name| {
+        channels.iter().position(|c| c == name).map(|mi| &model[mi])
+    })
+}
+
+/// J over the mesh harmonics of `rec`'s pinion sets on `half` against the
+/// pinion set `model_set` gives for each channel name (channels it has none
+/// for are left out), each model line turned by the delay `delay_s`.
+fn mesh_lines_objective<'a>(
+    rec: &SyncSpectra,
+    half: Half,
+    delay_s: f64,
+    model_set: impl Fn(&str) -> Option<&'a OrderSet>,
+) -> (f64, usize) {
     let (mut j, mut n) = (0.0, 0usize);
     let z = rec.teeth[0] as usize;
     let step = -std::f64::consts::TAU * rec.shaft_hz[0] * delay_s;
     for (ci, name) in rec.channels.iter().enumerate() {
-        let Some(mi) = channels.iter().position(|c| c == name) else {
-            continue;
-        };
+        let Some(m) = model_set(name) else { continue };
         let r = rec.set(ci, Shaft::Pinion, half);
         let w = weights(r);
-        for (k, (wk, (a, b))) in w.iter().zip(r.coef.iter().zip(&model[mi].coef)).enumerate() {
+        for (k, (wk, (a, b))) in w.iter().zip(r.coef.iter().zip(&m.coef)).enumerate() {
             if k > 0 && k % z == 0 {
                 j += wk * (a - b * Complex64::from_polar(1.0, step * k as f64)).norm_sqr();
                 n += 1;
